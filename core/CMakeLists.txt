@@ -1,0 +1,23 @@
+add_library(aerofit_core
+  src/air.cc
+  src/atomic_file.cc
+  src/body.cc
+  src/coefficients.cc
+  src/element_mesh.cc
+  src/json_input.cc
+  src/mass_properties.cc
+  src/mesh_file.cc
+  src/scenario.cc
+  src/superellipsoid_mesh.cc
+  src/triangle_mesh.cc
+  src/wrench.cc
+)
+add_library(aerofit::core ALIAS aerofit_core)
+set_target_properties(aerofit_core PROPERTIES EXPORT_NAME core OUTPUT_NAME aerofit_core)
+target_include_directories(aerofit_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(aerofit_core PUBLIC cxx_std_20)
+target_link_libraries(aerofit_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE $<BUILD_INTERFACE:aerofit_options>)

@@ -1,0 +1,32 @@
+// The air the body flies through (MODEL.md section 2).
+#ifndef AEROFIT_CORE_AIR_H_
+#define AEROFIT_CORE_AIR_H_
+
+#include "aerofit/core/scalar.h"
+
+namespace aerofit {
+
+constexpr double kIsaSeaLevelDensity = 1.225;  // kg/m^3, 15 C, 101325 Pa
+constexpr double kStandardGravity = 9.80665;   // m/s^2
+
+template <typename T>
+struct Air {
+  T rho = T(kIsaSeaLevelDensity);     // kg/m^3
+  Vec3<T> wind = Vec3<T>::Zero();     // uniform wind in G [m/s]
+
+  template <typename U>
+  Air<U> cast() const {
+    return Air<U>{U(rho), wind.template cast<U>()};
+  }
+};
+
+// Density of moist air [kg/m^3] from temperature [C], pressure [Pa] and
+// relative humidity (0-1): the ideal-gas mixture of dry air and water vapour,
+// with the saturation vapour pressure from the Magnus-Tetens formula (Buck
+// 1981). Accurate to about 0.1% over 0-40 C.
+double MoistAirDensity(double temperature_c, double pressure_pa,
+                       double relative_humidity);
+
+}  // namespace aerofit
+
+#endif  // AEROFIT_CORE_AIR_H_

@@ -1,0 +1,230 @@
+// The aerodynamic wrench on a body (MODEL.md section 4), written once on the
+// scalar type T (double or ceres::Jet).
+//
+// For every element e, with c_e its body-frame centroid and r_e = R c_e:
+//   u_e   = v - wind + w x r_e                      (paper eq. 1)
+//   F_D,e = -1/2 rho Cd A_e |u_e| u_e               (eq. 2, every element)
+//   n_e   = u_e x r_e, l_e = +-n_e/|n_e| with l_e.z >= 0
+//   F_L,e = 1/2 rho Cl A_e |u_e|^2 l_e              (eqs. 3-4, prism cells)
+// and on the whole body, V = v - wind, m = w x V:
+//   F_M = rho Cm A_M |V|^2 m/|m|     (magnus_law paper; eqs. 6, 8)
+//   F_M = rho Cm A_M r_M m           (magnus_law linear)
+// reduced to the CoM: F = sum(F_D + F_L) + F_M + mass g,
+// tau = sum r_e x (F_D + F_L); the Magnus force adds no moment.
+//
+// The element loop runs in the body frame (u_e = R^T V + w_B x c_e), so no
+// element is rotated; the sums are rotated once. Since R is a rotation,
+// every force and moment is the same vector as the world-frame formula gives.
+#ifndef AEROFIT_CORE_WRENCH_H_
+#define AEROFIT_CORE_WRENCH_H_
+
+#include <cmath>
+
+#include "aerofit/core/air.h"
+#include "aerofit/core/body.h"
+#include "aerofit/core/coefficients.h"
+#include "aerofit/core/scalar.h"
+
+namespace aerofit {
+
+// Threshold below which a cross product counts as zero (MODEL.md section 4).
+constexpr double kDegenerateRatio = 1e-9;
+
+// Sums over elements before the constant factors are applied, body frame:
+//   drag_u  = sum A |u| u,          drag_cu = sum A |u| (c x u)
+//   lift_n  = sum A |u|^2 l,        lift_cn = sum A |u|^2 (c x l)
+template <typename T>
+struct ElementSums {
+  Vec3<T> drag_u = Vec3<T>::Zero(), drag_cu = Vec3<T>::Zero();
+  Vec3<T> lift_n = Vec3<T>::Zero(), lift_cn = Vec3<T>::Zero();
+};
+
+// The element loop (the hot path). U = R^T (v - wind) and w = w_B in the body
+// frame; up = R^T z_G, the world vertical in the body frame (lift never points
+// down). `with_lift` is true for prism cells.
+template <typename T>
+inline void AccumulateElements(const ElementMesh& mesh, const Vec3<T>& U,
+                               const Vec3<T>& w, const Vec3<T>& up,
+                               bool with_lift, ElementSums<T>* sums) {
+  using std::sqrt;
+  const double* cx = mesh.cx.data();
+  const double* cy = mesh.cy.data();
+  const double* cz = mesh.cz.data();
+  const double* A = mesh.area.data();
+  const int n = static_cast<int>(mesh.size());
+  const T Ux = U[0], Uy = U[1], Uz = U[2];
+  const T wx = w[0], wy = w[1], wz = w[2];
+  T du0(0), du1(0), du2(0), dc0(0), dc1(0), dc2(0);
+  for (int e = 0; e < n; ++e) {
+    // u = U + w x c
+    const T ux = Ux + (wy * cz[e] - wz * cy[e]);
+    const T uy = Uy + (wz * cx[e] - wx * cz[e]);
+    const T uz = Uz + (wx * cy[e] - wy * cx[e]);
+    const T s2 = ux * ux + uy * uy + uz * uz;
+    const T s = s2 > T(0) ? T(sqrt(s2)) : T(0);
+    const T k = A[e] * s;
+    du0 += k * ux;
+    du1 += k * uy;
+    du2 += k * uz;
+    // c x u
+    dc0 += k * (cy[e] * uz - cz[e] * uy);
+    dc1 += k * (cz[e] * ux - cx[e] * uz);
+    dc2 += k * (cx[e] * uy - cy[e] * ux);
+  }
+  sums->drag_u += Vec3<T>(du0, du1, du2);
+  sums->drag_cu += Vec3<T>(dc0, dc1, dc2);
+  if (!with_lift) return;
+  const T upx = up[0], upy = up[1], upz = up[2];
+  T ln0(0), ln1(0), ln2(0), lc0(0), lc1(0), lc2(0);
+  for (int e = 0; e < n; ++e) {
+    const T ux = Ux + (wy * cz[e] - wz * cy[e]);
+    const T uy = Uy + (wz * cx[e] - wx * cz[e]);
+    const T uz = Uz + (wx * cy[e] - wy * cx[e]);
+    const T s2 = ux * ux + uy * uy + uz * uz;
+    // n = u x c (paper: v_ele x r_eo)
+    const T nx = uy * cz[e] - uz * cy[e];
+    const T ny = uz * cx[e] - ux * cz[e];
+    const T nz = ux * cy[e] - uy * cx[e];
+    const T n2 = nx * nx + ny * ny + nz * nz;
+    const double c2 = cx[e] * cx[e] + cy[e] * cy[e] + cz[e] * cz[e];
+    // |n| > 1e-9 |u||c|  <=>  n2 > 1e-18 s2 c2
+    const T n_up = nx * upx + ny * upy + nz * upz;
+    // A horizontal n (face-on flow) has no defined "up" side: rounding would
+    // pick the sign of each element at random, so such an element gets no
+    // lift (the mean of the two choices); see docs/MODEL_NOTES.md.
+    const bool has_lift =
+        n2 > T(kDegenerateRatio * kDegenerateRatio * c2) * s2 &&
+        n_up * n_up > T(kDegenerateRatio * kDegenerateRatio) * n2;
+    const T safe_n2 = has_lift ? n2 : T(1);
+    const T sign = n_up < T(0) ? T(-1) : T(1);
+    const T k = has_lift ? T(A[e] * s2 * sign / sqrt(safe_n2)) : T(0);
+    ln0 += k * nx;
+    ln1 += k * ny;
+    ln2 += k * nz;
+    lc0 += k * (cy[e] * nz - cz[e] * ny);
+    lc1 += k * (cz[e] * nx - cx[e] * nz);
+    lc2 += k * (cx[e] * ny - cy[e] * nx);
+  }
+  sums->lift_n += Vec3<T>(ln0, ln1, ln2);
+  sums->lift_cn += Vec3<T>(lc0, lc1, lc2);
+}
+
+// The double instance, compiled for several instruction sets and picked at
+// run time (MODEL.md section 11): portable, and wide where the CPU allows.
+void AccumulateElementsDouble(const ElementMesh& mesh, const Vec3<double>& U,
+                              const Vec3<double>& w, const Vec3<double>& up,
+                              bool with_lift, ElementSums<double>* sums);
+
+template <typename T>
+inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
+                           const Vec3<T>& w, const Vec3<T>& up,
+                           ElementSums<T>* sums) {
+  const bool with_lift = mesh.family == ElementFamily::kPrism;
+  if constexpr (std::is_same_v<T, double>) {
+    AccumulateElementsDouble(mesh, U, w, up, with_lift, sums);
+  } else {
+    AccumulateElements(mesh, U, w, up, with_lift, sums);
+  }
+}
+
+// The Magnus force in any frame, from V = v - wind and w in that frame.
+template <typename T>
+Vec3<T> MagnusForce(const ElementMesh& mesh, const Coefficients<T>& coef,
+                    const T& rho, const Vec3<T>& V, const Vec3<T>& w) {
+  using std::sqrt;
+  const double speed2 = ValueOf(V.dot(V));
+  const double spin2 = ValueOf(w.dot(w));
+  const double rM = mesh.magnus_radius;
+  // No Magnus force when the body does not really spin (|w| r_M <= 1e-9 |V|).
+  if (spin2 * rM * rM <= kDegenerateRatio * kDegenerateRatio * speed2 ||
+      speed2 == 0.0) {
+    return Vec3<T>::Zero();
+  }
+  const Vec3<T> m = Cross(w, V);
+  const double m2 = ValueOf(m.dot(m));
+  if (m2 <= kDegenerateRatio * kDegenerateRatio * spin2 * speed2) {
+    return Vec3<T>::Zero();
+  }
+  if (coef.magnus_law == MagnusLaw::kLinear) {
+    return (rho * coef.cm * T(mesh.magnus_area * rM)) * m;
+  }
+  const T factor = rho * coef.cm * T(mesh.magnus_area) * V.dot(V) /
+                   sqrt(m.dot(m));
+  return factor * m;
+}
+
+// The wrench split by term, every vector in the world frame G; moments about
+// the CoM.
+template <typename T>
+struct WrenchTerms {
+  Vec3<T> drag_force, drag_moment;
+  Vec3<T> lift_force, lift_moment;
+  Vec3<T> magnus_force;
+  Vec3<T> gravity_force;
+  Vec3<T> force() const {
+    return drag_force + lift_force + magnus_force + gravity_force;
+  }
+  Vec3<T> moment() const { return drag_moment + lift_moment; }
+};
+
+// Everything the wrench depends on besides the state: constants of the body,
+// and the coefficients, air and gravity, which may carry derivatives.
+template <typename T>
+struct FlightModel {
+  const Body* body = nullptr;
+  Coefficients<T> coefficients;
+  Air<T> air;
+  Vec3<T> gravity = Vec3<T>(T(0), T(0), T(-kStandardGravity));
+};
+
+// The total force in G and moment in B, for the equations of motion.
+// v_W: CoM velocity in G; R_WB: body-to-world rotation; w_B: angular velocity
+// in B.
+template <typename T>
+void ComputeWrench(const FlightModel<T>& model, const Vec3<T>& v_W,
+                   const Mat3<T>& R_WB, const Vec3<T>& w_B, Vec3<T>* force_W,
+                   Vec3<T>* moment_B) {
+  const ElementMesh& mesh = model.body->mesh;
+  const Coefficients<T>& coef = model.coefficients;
+  const T& rho = model.air.rho;
+  const Vec3<T> V_W = v_W - model.air.wind;
+  const Vec3<T> V_B = R_WB.transpose() * V_W;
+  const Vec3<T> up_B = R_WB.row(2).transpose();
+  ElementSums<T> sums;
+  ElementSumsFor(mesh, V_B, w_B, up_B, &sums);
+  const T kd = T(-0.5) * rho * coef.cd;
+  const T kl = T(0.5) * rho * coef.cl;
+  // Magnus is computed in B too: the same vector, rotated with the rest.
+  const Vec3<T> aero_B = kd * sums.drag_u + kl * sums.lift_n +
+                         MagnusForce(mesh, coef, rho, V_B, w_B);
+  *moment_B = kd * sums.drag_cu + kl * sums.lift_cn;
+  *force_W = R_WB * aero_B + T(model.body->mass) * model.gravity;
+}
+
+// The same wrench split by term, in G.
+template <typename T>
+WrenchTerms<T> ComputeWrenchTerms(const FlightModel<T>& model,
+                                  const Vec3<T>& v_W, const Mat3<T>& R_WB,
+                                  const Vec3<T>& w_B) {
+  const ElementMesh& mesh = model.body->mesh;
+  const Coefficients<T>& coef = model.coefficients;
+  const T& rho = model.air.rho;
+  const Vec3<T> V_B = R_WB.transpose() * (v_W - model.air.wind);
+  const Vec3<T> up_B = R_WB.row(2).transpose();
+  ElementSums<T> sums;
+  ElementSumsFor(mesh, V_B, w_B, up_B, &sums);
+  const T kd = T(-0.5) * rho * coef.cd;
+  const T kl = T(0.5) * rho * coef.cl;
+  WrenchTerms<T> terms;
+  terms.drag_force = R_WB * (kd * sums.drag_u);
+  terms.drag_moment = R_WB * (kd * sums.drag_cu);
+  terms.lift_force = R_WB * (kl * sums.lift_n);
+  terms.lift_moment = R_WB * (kl * sums.lift_cn);
+  terms.magnus_force = R_WB * MagnusForce(mesh, coef, rho, V_B, w_B);
+  terms.gravity_force = T(model.body->mass) * model.gravity;
+  return terms;
+}
+
+}  // namespace aerofit
+
+#endif  // AEROFIT_CORE_WRENCH_H_

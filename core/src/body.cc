@@ -1,0 +1,29 @@
+#include "aerofit/core/body.h"
+
+#include <Eigen/Eigenvalues>
+
+#include "aerofit/core/error.h"
+
+namespace aerofit {
+
+void Body::SetInertia(const Eigen::Matrix3d& I, const std::string& where) {
+  if (!I.allFinite()) throw InputError(where + ": inertia must be finite");
+  if ((I - I.transpose()).norm() > 1e-9 * I.norm()) {
+    throw InputError(where + ": inertia must be a symmetric matrix");
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+  const Eigen::Vector3d l = eig.eigenvalues();
+  if (!(l.minCoeff() > 0.0)) {
+    throw InputError(where + ": inertia must be positive definite");
+  }
+  // Principal moments of a rigid body obey the triangle inequality.
+  if (l[0] + l[1] < l[2] * (1 - 1e-9)) {
+    throw InputError(where +
+                     ": inertia violates the triangle inequality of principal "
+                     "moments (I1 + I2 >= I3)");
+  }
+  inertia = I;
+  inertia_inverse = I.inverse();
+}
+
+}  // namespace aerofit

@@ -1,0 +1,1 @@
+# The fit library arrives with the fit issue.

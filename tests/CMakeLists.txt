@@ -1,0 +1,33 @@
+include(GoogleTest)
+
+# One test program per library; every *_test.cc of its folder goes in it.
+function(aerofit_test_program name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main aerofit_options)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    AEROFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    AEROFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+aerofit_test_program(core_tests core aerofit::core Ceres::ceres)
+if(TARGET aerofit_fit)
+  aerofit_test_program(fit_tests fit aerofit::fit aerofit::core)
+endif()
+if(TARGET aerofit_vision)
+  aerofit_test_program(vision_tests vision aerofit::vision aerofit::core)
+endif()
+if(AEROFIT_BUILD_TOOLS)
+  # Command-line tests run the real aerofit program.
+  aerofit_test_program(tools_tests tools aerofit::core)
+  if(TARGET tools_tests)
+    add_dependencies(tools_tests aerofit)
+    target_compile_definitions(tools_tests PRIVATE AEROFIT_EXE="$<TARGET_FILE:aerofit>")
+  endif()
+endif()

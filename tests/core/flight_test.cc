@@ -1,0 +1,366 @@
+// Flights against exact solutions, invariants and symmetries (MODEL.md 4-8).
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "aerofit/core/flight.h"
+#include "aerofit/core/scenario.h"
+#include "test_util.h"
+
+namespace aerofit {
+namespace {
+
+using testing::PaperDir;
+using testing::ScenarioFromJson;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+const char* kFrisbee = R"({
+  "format": "aerofit.scenario/1", "name": "frisbee",
+  "body": {"kind": "disc", "radius": 0.13, "thickness": 0.025, "mass": 0.038,
+           "rings": 22, "sectors": 48},
+  "coefficients": {"cd": 0.03, "cl": 0.085, "cm": 0.01},
+  "launch": {"speed": 7, "pitch_deg": 11, "height": 1.0, "spin": [0, 0, 108]}
+})";
+
+Scenario Frisbee() { return ScenarioFromJson(kFrisbee); }
+
+Scenario Ball(double spin_y) {
+  Scenario s = ScenarioFromJson(R"({
+    "format": "aerofit.scenario/1",
+    "body": {"kind": "sphere", "radius": 0.036, "n_lat": 16, "n_lon": 24, "mass": 0.057},
+    "coefficients": {"cd": 0.1, "cm": 0.01},
+    "launch": {"speed": 30, "pitch_deg": 5.5, "height": 1.0, "spin_frame": "world"}
+  })");
+  s.launch.spin = Vec3<double>(0, spin_y, 0);
+  return s;
+}
+
+TEST(Flight, VacuumFlightIsTheParabola) {
+  Scenario s = Frisbee();
+  s.coefficients = Coefficients<double>{};  // no air forces
+  s.launch.aoa = 3 * kDeg;
+  s.launch.heading = 25 * kDeg;
+  s.sample_times = {0.1, 0.5, 0.9};
+  const FlightResult<double> r = RunScenario(s);
+  const double g = kStandardGravity, V = 7, h = 1.0;
+  const double gamma = s.launch.pitch - s.launch.aoa;
+  const double vh = V * std::cos(gamma), vz = V * std::sin(gamma);
+  const double t_land = (vz + std::sqrt(vz * vz + 2 * g * h)) / g;
+  EXPECT_EQ(r.end.kind, "ground");
+  EXPECT_NEAR(r.end.state.t, t_land, 1e-9);
+  EXPECT_NEAR(r.end.state.p_W[0], vh * std::cos(s.launch.heading) * t_land, 1e-8);
+  EXPECT_NEAR(r.end.state.p_W[1], vh * std::sin(s.launch.heading) * t_land, 1e-8);
+  EXPECT_NEAR(r.end.state.p_W[2], 0.0, 1e-9);
+  for (const FlightSample<double>& p : r.samples) {
+    ASSERT_TRUE(p.valid);
+    EXPECT_NEAR(p.p_W[2], h + vz * p.t - 0.5 * g * p.t * p.t, 1e-9);
+  }
+}
+
+TEST(Flight, NonSpinningSphereDragIsTheClassicalFormula) {
+  Scenario s = Ball(0.0);
+  s.coefficients.cd = 0.1;
+  const FlightModel<double> model = s.Model();
+  const Vec3<double> v(12.0, -3.0, 5.0);
+  const Mat3<double> R = LaunchOrientation(0.3, 1.1);
+  const WrenchTerms<double> w =
+      ComputeWrenchTerms(model, v, R, Vec3<double>(Vec3<double>::Zero()));
+  const double r = 0.036, rho = 1.225;
+  const Vec3<double> expected =
+      -0.5 * rho * 0.1 * (4 * std::numbers::pi * r * r) * v.norm() * v;
+  EXPECT_LT((w.drag_force - expected).norm(), 1e-6 * expected.norm());
+  EXPECT_LT(w.drag_moment.norm(), 1e-12);
+  EXPECT_EQ(w.magnus_force.norm(), 0.0);
+  EXPECT_EQ(w.lift_force.norm(), 0.0);
+}
+
+TEST(Flight, SpinDecaysMonotonically) {
+  Scenario s = Frisbee();
+  for (int i = 0; i <= 150; ++i) s.sample_times.push_back(0.01 * i);
+  const FlightResult<double> r = RunScenario(s);
+  double last = std::numeric_limits<double>::infinity();
+  int n = 0;
+  for (const FlightSample<double>& p : r.samples) {
+    if (!p.valid) continue;
+    const double spin = p.w_W.norm();
+    EXPECT_LT(spin, last) << "at t = " << p.t;
+    last = spin;
+    ++n;
+  }
+  EXPECT_GT(n, 100);
+  EXPECT_LT(last, 108.0);
+}
+
+TEST(Flight, FrisbeeWithSpinPlusZDriftsToPlusY) {
+  const FlightResult<double> r = RunScenario(Frisbee());
+  EXPECT_GT(r.end.state.p_W[1], 0.01);
+}
+
+TEST(Flight, MirroredSpinMirrorsTheLateralDrift) {
+  Scenario a = Frisbee(), b = Frisbee();
+  b.launch.spin = -a.launch.spin;
+  const FlightResult<double> ra = RunScenario(a), rb = RunScenario(b);
+  EXPECT_GT(std::abs(ra.end.state.p_W[1]), 0.01);
+  EXPECT_NEAR(ra.end.state.p_W[1], -rb.end.state.p_W[1], 1e-6);
+  EXPECT_NEAR(ra.end.state.p_W[0], rb.end.state.p_W[0], 1e-6);
+
+  Scenario c = Ball(0.0), d = Ball(0.0);
+  c.launch.spin = Vec3<double>(0, 0, 80);
+  d.launch.spin = Vec3<double>(0, 0, -80);
+  const FlightResult<double> rc = RunScenario(c), rd = RunScenario(d);
+  EXPECT_GT(std::abs(rc.end.state.p_W[1]), 0.01);
+  EXPECT_NEAR(rc.end.state.p_W[1], -rd.end.state.p_W[1], 1e-6);
+}
+
+TEST(Flight, TopspinLandsShortOfNoSpin) {
+  // World spin (0, +w, 0) on a ball flying along +x is topspin.
+  const FlightResult<double> top = RunScenario(Ball(125.66));
+  const FlightResult<double> none = RunScenario(Ball(0.0));
+  EXPECT_LT(top.end.state.p_W[0], none.end.state.p_W[0] - 0.1);
+  // Backspin carries further.
+  const FlightResult<double> back = RunScenario(Ball(-125.66));
+  EXPECT_GT(back.end.state.p_W[0], none.end.state.p_W[0] + 0.1);
+}
+
+TEST(Flight, LaunchFromTheGroundRisesFirst) {
+  Scenario s = Ball(0.0);
+  s.launch.height = 0.0;
+  s.launch.pitch = 30 * kDeg;
+  const FlightResult<double> r = RunScenario(s);
+  EXPECT_EQ(r.end.kind, "ground");
+  EXPECT_GT(r.end.state.t, 1.0);
+  EXPECT_GT(r.end.state.p_W[0], 10.0);
+}
+
+TEST(Flight, PlaneXEventAndGroundFirst) {
+  Scenario s = Ball(0.0);
+  s.options.event.kind = EventKind::kPlaneX;
+  s.options.event.plane_x = 5.0;
+  FlightResult<double> r = RunScenario(s);
+  EXPECT_EQ(r.end.kind, "plane_x");
+  EXPECT_TRUE(r.end.reached);
+  EXPECT_NEAR(r.end.state.p_W[0], 5.0, 1e-9);
+  s.options.event.plane_x = 500.0;
+  r = RunScenario(s);
+  EXPECT_EQ(r.end.kind, "plane_x");
+  EXPECT_FALSE(r.end.reached);
+  EXPECT_NEAR(r.end.state.p_W[2], 0.0, 1e-9);
+  s.options.event.kind = EventKind::kNone;
+  s.options.max_time = 0.5;
+  r = RunScenario(s);
+  EXPECT_EQ(r.end.kind, "time_limit");
+  EXPECT_NEAR(r.end.state.t, 0.5, 1e-12);
+}
+
+TEST(Flight, GroundEventIsRefinedToTheSurface) {
+  const FlightResult<double> r = RunScenario(Frisbee());
+  EXPECT_LT(std::abs(r.end.state.p_W[2]), 1e-9);
+}
+
+// Face-on and edge-on flow and zero spin: finite, and symmetric where the
+// configuration is.
+TEST(Flight, DegenerateFlowsStayFiniteAndSymmetric) {
+  const Scenario s = Frisbee();
+  const FlightModel<double> model = s.Model();
+  const Mat3<double> flat = Mat3<double>::Identity();
+  // Face-on from below (rising flat) and from above (falling flat), no spin.
+  for (double vz : {5.0, -5.0}) {
+    const WrenchTerms<double> w = ComputeWrenchTerms(
+        model, Vec3<double>(0, 0, vz), flat, Vec3<double>(Vec3<double>::Zero()));
+    ASSERT_TRUE(w.force().allFinite());
+    ASSERT_TRUE(w.moment().allFinite());
+    EXPECT_LT(w.lift_force.head<2>().norm(), 1e-12);
+    EXPECT_LT(w.moment().norm(), 1e-12);
+    EXPECT_LT(w.drag_force[2] * vz, 0.0);  // drag opposes the motion
+  }
+  // Edge-on, no spin: lift is vertical and up, no lateral force or roll.
+  {
+    const WrenchTerms<double> w = ComputeWrenchTerms(
+        model, Vec3<double>(7, 0, 0), flat, Vec3<double>(Vec3<double>::Zero()));
+    ASSERT_TRUE(w.force().allFinite());
+    EXPECT_GT(w.lift_force[2], 0.0);
+    EXPECT_LT(std::abs(w.lift_force[1]), 1e-12);
+    EXPECT_LT(std::abs(w.moment()[0]), 1e-12);
+    EXPECT_EQ(w.magnus_force.norm(), 0.0);
+  }
+  // Spin parallel to V (the screw kick's start): no NaN under the paper law.
+  {
+    const Scenario ball = Ball(0.0);
+    const FlightModel<double> bm = ball.Model();
+    const WrenchTerms<double> w = ComputeWrenchTerms(
+        bm, Vec3<double>(20, 0, 0), flat, Vec3<double>(45, 0, 0));
+    ASSERT_TRUE(w.force().allFinite());
+    EXPECT_EQ(w.magnus_force.norm(), 0.0);
+  }
+  // Whole flights: face-on launch straight up, and no spin at all.
+  Scenario up = Frisbee();
+  up.launch.pitch = 0.0;
+  up.launch.aoa = -90 * kDeg;  // velocity along z_B
+  up.launch.spin.setZero();
+  const FlightResult<double> ru = RunScenario(up);
+  EXPECT_TRUE(ru.end.state.p_W.allFinite());
+  EXPECT_LT(ru.end.state.p_W.head<2>().norm(), 1e-9);
+  Scenario still = Frisbee();
+  still.launch.spin.setZero();
+  const FlightResult<double> rs = RunScenario(still);
+  EXPECT_TRUE(rs.end.state.p_W.allFinite());
+  EXPECT_LT(std::abs(rs.end.state.p_W[1]), 1e-9);
+}
+
+TEST(Flight, LinearMagnusLawIsSmoothAtZeroSpin) {
+  Scenario s = Ball(0.0);
+  s.coefficients.magnus_law = MagnusLaw::kLinear;
+  s.coefficients.cm = 0.3;
+  const FlightModel<double> model = s.Model();
+  const Vec3<double> v(20, 0, 0);
+  const Mat3<double> I = Mat3<double>::Identity();
+  const WrenchTerms<double> small =
+      ComputeWrenchTerms(model, v, I, Vec3<double>(0, 1e-3, 0));
+  const WrenchTerms<double> big =
+      ComputeWrenchTerms(model, v, I, Vec3<double>(0, 1.0, 0));
+  EXPECT_NEAR(small.magnus_force.norm() * 1e3, big.magnus_force.norm(),
+              1e-9 * big.magnus_force.norm());
+  // The two laws agree at spin ratio S = r_M |w| / |V| = 1.
+  const double rM = model.body->mesh.magnus_radius;
+  const Vec3<double> w(0, 20.0 / rM, 0);
+  const WrenchTerms<double> lin = ComputeWrenchTerms(model, v, I, w);
+  s.coefficients.magnus_law = MagnusLaw::kPaper;
+  const FlightModel<double> paper_model = s.Model();
+  const WrenchTerms<double> pap = ComputeWrenchTerms(paper_model, v, I, w);
+  EXPECT_LT((lin.magnus_force - pap.magnus_force).norm(),
+            1e-9 * pap.magnus_force.norm());
+  // Topspin pushes down.
+  EXPECT_LT(pap.magnus_force[2], 0.0);
+}
+
+// Derivatives through the whole flight, events included, with Jets, against
+// central differences of the same discrete method (fixed steps, so the
+// finite differences are smooth).
+struct Partials {
+  std::string name;
+  double x, y, t;
+};
+
+template <typename T>
+FlightSample<T> LandingOf(const Scenario& s, const T params[5]) {
+  FlightModel<T> model;
+  model.body = &s.body;
+  model.coefficients = s.coefficients.cast<T>();
+  model.coefficients.cd = params[0];
+  model.coefficients.cl = params[1];
+  model.coefficients.cm = params[2];
+  model.air = s.air.cast<T>();
+  model.gravity = s.gravity.cast<T>();
+  LaunchConditions<T> launch = s.launch.cast<T>();
+  launch.speed = params[3];
+  launch.pitch = params[4];
+  return SimulateFlight(model, launch, s.options).end.state;
+}
+
+void CheckJetAgainstCentralDifferences(Scenario s) {
+  using Jet = ceres::Jet<double, 5>;
+  const double p0[5] = {s.coefficients.cd, s.coefficients.cl,
+                        s.coefficients.cm, s.launch.speed, s.launch.pitch};
+  Jet pj[5];
+  for (int i = 0; i < 5; ++i) pj[i] = Jet(p0[i], i);
+  const FlightSample<Jet> land = LandingOf<Jet>(s, pj);
+  const char* names[5] = {"cd", "cl", "cm", "speed", "pitch"};
+  for (int i = 0; i < 5; ++i) {
+    if (s.body.family() == ElementFamily::kSurface && i == 1) continue;
+    const double h = 1e-5 * std::max(std::abs(p0[i]), 1e-2);
+    double pp[5], pm[5];
+    std::copy(p0, p0 + 5, pp);
+    std::copy(p0, p0 + 5, pm);
+    pp[i] += h;
+    pm[i] -= h;
+    const FlightSample<double> a = LandingOf<double>(s, pp);
+    const FlightSample<double> b = LandingOf<double>(s, pm);
+    const double fd[3] = {(a.p_W[0] - b.p_W[0]) / (2 * h),
+                          (a.p_W[1] - b.p_W[1]) / (2 * h),
+                          (a.t - b.t) / (2 * h)};
+    const double jet[3] = {land.p_W[0].v[i], land.p_W[1].v[i], land.t.v[i]};
+    for (int k = 0; k < 3; ++k) {
+      const double scale = std::max({std::abs(fd[k]), std::abs(jet[k]), 1e-3});
+      EXPECT_NEAR(jet[k], fd[k], 1e-5 * scale)
+          << s.name << ": d " << "xyt"[k] << " / d " << names[i];
+    }
+  }
+}
+
+TEST(FlightDerivatives, FrisbeeLandingJetMatchesCentralDifferences) {
+  Scenario s = Frisbee();
+  s.options.integrator.fixed_step = 2e-3;
+  CheckJetAgainstCentralDifferences(s);
+}
+
+TEST(FlightDerivatives, SpinningBallLandingJetMatchesCentralDifferences) {
+  Scenario s = Ball(0.0);
+  s.launch.spin = Vec3<double>(0, 60, 30);
+  s.coefficients.cm = 0.05;
+  s.options.integrator.fixed_step = 2e-3;
+  CheckJetAgainstCentralDifferences(s);
+}
+
+TEST(FlightDerivatives, AdaptiveStepsGiveTheSameDerivatives) {
+  // Adaptive steps come from the double part only: the Jet derivative is that
+  // of a fixed discrete method, and agrees with the fixed-step one.
+  Scenario s = Frisbee();
+  using Jet = ceres::Jet<double, 5>;
+  Jet pj[5] = {Jet(0.03, 0), Jet(0.085, 1), Jet(0.01, 2), Jet(7.0, 3),
+               Jet(11 * kDeg, 4)};
+  const FlightSample<Jet> adaptive = LandingOf<Jet>(s, pj);
+  s.options.integrator.fixed_step = 1e-3;
+  const FlightSample<Jet> fixed = LandingOf<Jet>(s, pj);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(adaptive.p_W[0].v[i], fixed.p_W[0].v[i],
+                1e-5 * std::abs(fixed.p_W[0].v[i]) + 1e-7);
+  }
+}
+
+// Halving the step, or tightening the tolerance tenfold, moves the landing
+// point by less than 1 mm on every well-posed paper case (R1 under the
+// paper's Magnus law is not one: MODEL.md 4).
+class PaperConvergence : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PaperConvergence, LandingMovesLessThanOneMillimetre) {
+  const Scenario base = LoadScenario(PaperDir() + "/" + GetParam() + ".json");
+  const FlightResult<double> a = RunScenario(base);
+  Scenario tight = base;
+  tight.options.integrator.tolerance /= 10;
+  tight.options.integrator.rtol /= 10;
+  const FlightResult<double> b = RunScenario(tight);
+  EXPECT_LT((a.end.state.p_W - b.end.state.p_W).norm(), 1e-3);
+  Scenario step = base, half = base;
+  step.options.integrator.fixed_step = 2e-3;
+  half.options.integrator.fixed_step = 1e-3;
+  const FlightResult<double> c = RunScenario(step), d = RunScenario(half);
+  EXPECT_LT((c.end.state.p_W - d.end.state.p_W).norm(), 1e-3);
+  // And the adaptive result agrees with the fine fixed-step one.
+  EXPECT_LT((a.end.state.p_W - d.end.state.p_W).norm(), 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, PaperConvergence,
+                         ::testing::Values("F1", "F2", "R2", "T1", "T2", "S1"));
+
+TEST(Flight, LinearLawScrewKickIsWellPosed) {
+  Scenario s = LoadScenario(PaperDir() + "/R1.json");
+  s.coefficients.magnus_law = MagnusLaw::kLinear;
+  const FlightResult<double> a = RunScenario(s);
+  s.options.integrator.tolerance /= 10;
+  s.options.integrator.rtol /= 10;
+  const FlightResult<double> b = RunScenario(s);
+  EXPECT_LT((a.end.state.p_W - b.end.state.p_W).norm(), 1e-3);
+}
+
+TEST(Flight, MoistAirDensityMatchesReferenceValues) {
+  // Dry ISA sea level: 1.225 kg/m^3.
+  EXPECT_NEAR(MoistAirDensity(15.0, 101325.0, 0.0), 1.225, 1e-3);
+  // Humid air is lighter: 30 C, 101325 Pa, 100% RH is about 1.145 kg/m^3.
+  EXPECT_NEAR(MoistAirDensity(30.0, 101325.0, 1.0), 1.145, 3e-3);
+}
+
+}  // namespace
+}  // namespace aerofit

@@ -1,0 +1,23 @@
+# The aerofit command line: main.cc plus one cmd_*.cc per subcommand, which
+# registers itself (tools/command.h).
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+file(GLOB support_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cc)
+add_executable(aerofit main.cc ${command_sources} ${support_sources})
+target_include_directories(aerofit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aerofit PRIVATE aerofit::core CLI11::CLI11 PkgConfig::PLPLOT aerofit_options)
+foreach(lib fit vision)
+  if(TARGET aerofit_${lib})
+    target_link_libraries(aerofit PRIVATE aerofit::${lib})
+  endif()
+endforeach()
+
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cc)
+if(bench_sources)
+  add_executable(aerofit_bench ${bench_sources})
+  target_link_libraries(aerofit_bench PRIVATE aerofit::core Ceres::ceres benchmark::benchmark benchmark::benchmark_main aerofit_options)
+  foreach(lib fit vision)
+    if(TARGET aerofit_${lib})
+      target_link_libraries(aerofit_bench PRIVATE aerofit::${lib})
+    endif()
+  endforeach()
+endif()

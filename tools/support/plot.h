@@ -1,0 +1,52 @@
+// Figures of flights and estimates, drawn with PLplot's cairo PNG driver.
+#ifndef AEROFIT_TOOLS_SUPPORT_PLOT_H_
+#define AEROFIT_TOOLS_SUPPORT_PLOT_H_
+
+#include <string>
+#include <vector>
+
+namespace aerofit::cli {
+
+struct Curve {
+  std::string label;
+  std::vector<double> x, y;
+  int colour = 1;        // PLplot cmap0 index
+  bool dashed = false;
+  bool points = false;   // markers instead of a line
+};
+
+// An axis-aligned region (an experimental interval) or error bar.
+struct Box {
+  std::string label;
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  int colour = 3;
+};
+
+struct ErrorBar {
+  double x = 0, y = 0, low = 0, high = 0;  // vertical bar from low to high
+  int colour = 1;
+};
+
+struct Panel {
+  std::string title, x_label, y_label;
+  std::vector<Curve> curves;
+  std::vector<Box> boxes;
+  std::vector<ErrorBar> bars;
+  bool equal_aspect = false;
+  // Tick labels for x positions 1..n (estimate plots); empty for numbers.
+  std::vector<std::string> x_ticks;
+};
+
+// Writes the panels stacked vertically into one PNG (atomically). Throws
+// aerofit::InputError if the file cannot be written.
+void WritePlot(const std::string& path, const std::string& title,
+               const std::vector<Panel>& panels, int width = 1000,
+               int height_per_panel = 420);
+
+// Colours (cmap0 after our palette).
+constexpr int kBlack = 1, kRed = 2, kGreen = 3, kBlue = 4, kOrange = 5,
+              kGrey = 6, kPurple = 7;
+
+}  // namespace aerofit::cli
+
+#endif  // AEROFIT_TOOLS_SUPPORT_PLOT_H_

@@ -1,0 +1,1 @@
+# The vision library arrives with the vision issue.
