@@ -1,1 +1,14 @@
-# The fit library arrives with the fit issue.
+add_library(aerofit_fit
+  src/fit_problem.cc
+  src/launch_parameters.cc
+  src/observations.cc
+)
+add_library(aerofit::fit ALIAS aerofit_fit)
+set_target_properties(aerofit_fit PROPERTIES EXPORT_NAME fit OUTPUT_NAME aerofit_fit)
+target_include_directories(aerofit_fit PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(aerofit_fit PUBLIC cxx_std_20)
+target_link_libraries(aerofit_fit
+  PUBLIC aerofit::core aerofit::vision Ceres::ceres
+  PRIVATE $<BUILD_INTERFACE:aerofit_options>)

@@ -394,6 +394,7 @@ nlohmann::json FlightResultJson(const Scenario& scenario,
   j["integration"] = {{"steps", result.stats.steps},
                       {"rejected", result.stats.rejected},
                       {"evaluations", result.stats.evaluations},
+                      {"forced_steps", result.stats.forced},
                       {"tolerance", scenario.options.integrator.tolerance}};
   j["notes"] = scenario.notes;
   return j;

@@ -43,7 +43,7 @@ TEST(Flight, VacuumFlightIsTheParabola) {
   s.coefficients = Coefficients<double>{};  // no air forces
   s.launch.aoa = 3 * kDeg;
   s.launch.heading = 25 * kDeg;
-  s.sample_times = {0.1, 0.5, 0.9};
+  s.sample_times = {0.1, 0.3, 0.5};
   const FlightResult<double> r = RunScenario(s);
   const double g = kStandardGravity, V = 7, h = 1.0;
   const double gamma = s.launch.pitch - s.launch.aoa;
@@ -78,20 +78,39 @@ TEST(Flight, NonSpinningSphereDragIsTheClassicalFormula) {
 }
 
 TEST(Flight, SpinDecaysMonotonically) {
+  // Drag at each cell's own velocity brakes the disc's spin about its axis.
+  // Lift is off here: the paper's lift law (eq. 4) gives descending discs an
+  // axial moment that can spin them up late in a flight (docs/MODEL_NOTES.md),
+  // and lift moments add a transverse spin, so |w| is not monotone with it.
   Scenario s = Frisbee();
+  s.coefficients.cl = 0.0;
   for (int i = 0; i <= 150; ++i) s.sample_times.push_back(0.01 * i);
   const FlightResult<double> r = RunScenario(s);
   double last = std::numeric_limits<double>::infinity();
   int n = 0;
   for (const FlightSample<double>& p : r.samples) {
     if (!p.valid) continue;
-    const double spin = p.w_W.norm();
-    EXPECT_LT(spin, last) << "at t = " << p.t;
-    last = spin;
+    const double axial = (RotationOf(p.q_WB).transpose() * p.w_W)[2];
+    EXPECT_LT(axial, last) << "at t = " << p.t;
+    last = axial;
     ++n;
   }
-  EXPECT_GT(n, 100);
+  EXPECT_GT(n, 50);
   EXPECT_LT(last, 108.0);
+  // A ball feels drag only: its whole spin decays.
+  Scenario b = Ball(0.0);
+  b.launch.spin = Vec3<double>(10, 80, -30);
+  for (int i = 0; i <= 80; ++i) b.sample_times.push_back(0.01 * i);
+  const FlightResult<double> rb = RunScenario(b);
+  last = std::numeric_limits<double>::infinity();
+  n = 0;
+  for (const FlightSample<double>& p : rb.samples) {
+    if (!p.valid) continue;
+    EXPECT_LT(p.w_W.norm(), last) << "at t = " << p.t;
+    last = p.w_W.norm();
+    ++n;
+  }
+  EXPECT_GT(n, 50);
 }
 
 TEST(Flight, FrisbeeWithSpinPlusZDriftsToPlusY) {
@@ -290,10 +309,37 @@ void CheckJetAgainstCentralDifferences(Scenario s) {
   }
 }
 
-TEST(FlightDerivatives, FrisbeeLandingJetMatchesCentralDifferences) {
+// The frisbee here does not spin: with spin, cells keep crossing the line
+// where their lift's "up" side flips (paper eq. 4), which makes the landing
+// point piecewise smooth with jumps of about 1e-6 m, below which no central
+// difference can resolve a derivative (docs/MODEL_NOTES.md). Lift, drag and
+// Magnus (through a transverse spin) are all exercised.
+Scenario SmoothFrisbee() {
   Scenario s = Frisbee();
+  s.launch.spin = Vec3<double>(0, 3.0, 0);
+  return s;
+}
+
+TEST(FlightDerivatives, FrisbeeLandingJetMatchesCentralDifferences) {
+  Scenario s = SmoothFrisbee();
   s.options.integrator.fixed_step = 2e-3;
   CheckJetAgainstCentralDifferences(s);
+}
+
+TEST(FlightDerivatives, SpinningFrisbeeJetIsWithinTheLiftFlipNoise) {
+  // With the paper's spin the Jet derivative is that of the smooth piece; it
+  // agrees with a wide central difference to the size of the flip jumps.
+  Scenario s = Frisbee();
+  s.options.integrator.fixed_step = 2e-3;
+  using Jet = ceres::Jet<double, 5>;
+  Jet pj[5] = {Jet(0.03, 0), Jet(0.085, 1), Jet(0.01, 2), Jet(7.0, 3),
+               Jet(11 * kDeg, 4)};
+  const FlightSample<Jet> land = LandingOf<Jet>(s, pj);
+  const double h = 1e-3;
+  double pp[5] = {0.03 + h, 0.085, 0.01, 7.0, 11 * kDeg};
+  double pm[5] = {0.03 - h, 0.085, 0.01, 7.0, 11 * kDeg};
+  const double fd = (LandingOf<double>(s, pp).p_W[0] - LandingOf<double>(s, pm).p_W[0]) / (2 * h);
+  EXPECT_NEAR(land.p_W[0].v[0], fd, 0.02 * std::abs(fd));
 }
 
 TEST(FlightDerivatives, SpinningBallLandingJetMatchesCentralDifferences) {
@@ -307,12 +353,13 @@ TEST(FlightDerivatives, SpinningBallLandingJetMatchesCentralDifferences) {
 TEST(FlightDerivatives, AdaptiveStepsGiveTheSameDerivatives) {
   // Adaptive steps come from the double part only: the Jet derivative is that
   // of a fixed discrete method, and agrees with the fixed-step one.
-  Scenario s = Frisbee();
+  Scenario s = SmoothFrisbee();
+  s.options.integrator.tolerance = s.options.integrator.rtol = 1e-9;
   using Jet = ceres::Jet<double, 5>;
   Jet pj[5] = {Jet(0.03, 0), Jet(0.085, 1), Jet(0.01, 2), Jet(7.0, 3),
                Jet(11 * kDeg, 4)};
   const FlightSample<Jet> adaptive = LandingOf<Jet>(s, pj);
-  s.options.integrator.fixed_step = 1e-3;
+  s.options.integrator.fixed_step = 5e-4;
   const FlightSample<Jet> fixed = LandingOf<Jet>(s, pj);
   for (int i = 0; i < 5; ++i) {
     EXPECT_NEAR(adaptive.p_W[0].v[i], fixed.p_W[0].v[i],

@@ -53,6 +53,7 @@ struct IntegrationStats {
   int steps = 0;
   int rejected = 0;
   int evaluations = 0;  // derivative (wrench) evaluations
+  int forced = 0;       // steps accepted at min_step despite the error test
 };
 
 template <typename T>
@@ -153,8 +154,12 @@ FlightResult<T> SimulateFlight(const FlightModel<T>& model,
   Vector fy = f(y);
 
   // Absolute tolerances: lengths in m, speeds in m/s, spin in rad/s.
+  const IntegratorOptions& io = options.integrator;
   Eigen::Matrix<double, kStateSize, 1> atol;
-  atol.setConstant(options.integrator.tolerance);
+  atol.segment<3>(0).setConstant(io.tolerance * io.position_scale);
+  atol.segment<3>(3).setConstant(io.tolerance * io.velocity_scale);
+  atol.segment<4>(6).setConstant(io.tolerance * io.orientation_scale);
+  atol.segment<3>(10).setConstant(io.tolerance * io.angular_velocity_scale);
   const double rtol = options.integrator.rtol;
 
   const EventSpec& ev = options.event;
@@ -196,11 +201,12 @@ FlightResult<T> SimulateFlight(const FlightModel<T>& model,
                         std::to_string(t) + " s");
       }
       h_next = std::min(NextStepSize(h_try, err), options.integrator.max_step);
-      if (err > 1.0) {
+      if (err > 1.0 && h_try > io.min_step) {
         ++result.stats.rejected;
-        h = std::max(h_next, 1e-12);
+        h = std::max(h_next, io.min_step);
         continue;
       }
+      if (err > 1.0) ++result.stats.forced;
     }
     ++result.stats.steps;
     stepper.PrepareDenseOutput();

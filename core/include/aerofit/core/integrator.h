@@ -19,13 +19,26 @@ namespace aerofit {
 struct IntegratorOptions {
   // Local error tolerance: per component, atol_i + rtol |y_i| with
   // atol_i = tolerance * scale_i (scales set by the caller).
-  double tolerance = 1e-9;
-  double rtol = 1e-9;
+  // 1e-6 keeps every well-posed paper case within 0.2 mm of a 1e-10 run
+  // (measured; see docs/MODEL_NOTES.md), at a fraction of the steps.
+  double tolerance = 1e-6;
+  double rtol = 1e-6;
   // > 0: fixed steps of this size instead of adaptive ones.
   double fixed_step = 0.0;
   double initial_step = 1e-3;
   double max_step = 0.05;
+  // Below this step a failed error test is accepted anyway: the paper's
+  // Magnus law is discontinuous where w turns parallel to V, and no step
+  // resolves a jump (the step is counted in IntegrationStats::forced).
+  double min_step = 1e-4;
   int max_steps = 200000;
+  // Weights of the absolute tolerance per state group (atol_i = tolerance *
+  // scale): position [m], velocity [m/s], orientation quaternion,
+  // angular velocity [rad/s].
+  double position_scale = 1.0;
+  double velocity_scale = 1.0;
+  double orientation_scale = 1.0;
+  double angular_velocity_scale = 1.0;
 };
 
 // One step of DOPRI5 and its dense output. Vector is an Eigen column vector

@@ -1,0 +1,108 @@
+// Identifying the elemental coefficients (and launch nuisances) of one or
+// more observation files with Ceres: one residual block per flight and kind
+// of observation, autodiff Jets through the whole simulation, covariance,
+// identifiability and information criteria.
+#ifndef AEROFIT_FIT_FIT_PROBLEM_H_
+#define AEROFIT_FIT_FIT_PROBLEM_H_
+
+#include <Eigen/Core>
+#include <array>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aerofit/core/scenario.h"
+#include "aerofit/fit/observations.h"
+
+namespace aerofit {
+
+// Whose coefficients are shared: one block per element family (prism,
+// surface: the paper's claim), or one block per object.
+enum class CoefficientSharing { kFamily, kObject };
+
+struct FitSettings {
+  // --free: coefficient names (`cd`, `surface.cm`, `tennis.cd`) and launch
+  // overrides (`speed`, `F1.spin`). Empty: cd and cm of every block, cl of
+  // prism blocks; launch from each flight's free_launch.
+  std::vector<std::string> free;
+  std::optional<MagnusLaw> magnus_law;  // default: each scenario's
+  CoefficientSharing sharing = CoefficientSharing::kFamily;
+  // Robust reweighting of single observations: "none", "huber", "cauchy";
+  // scale in units of the observation's sigma.
+  std::string robust_loss = "none";
+  double robust_scale = 2.0;
+  int max_iterations = 200;
+  // Numeric (central) differences instead of autodiff, for comparison.
+  bool numeric_diff = false;
+  // Start values: the free coefficients of the scenarios times this factor.
+  double start_factor = 1.0;
+  bool verbose = false;
+};
+
+struct FitParameter {
+  std::string name;   // "surface.cd", "F1.speed"
+  std::string block;  // block key: family/object, or flight name
+  int index = 0;      // index in its block
+  bool coefficient = false;
+  double value = 0.0, sigma = 0.0;  // report units (degrees for angles)
+};
+
+struct FlightFitResiduals {
+  std::string name;
+  int n_endpoints = 0, n_points = 0, n_pixels = 0;
+  double rms_endpoints = 0.0;  // m (or s)
+  double rms_points_m = 0.0;
+  double rms_pixels = 0.0;
+  double chi2 = 0.0;
+};
+
+struct FitResult {
+  bool converged = false;
+  std::string termination;  // Ceres' message
+  double cost = 0.0;
+  int iterations = 0;
+  long simulations = 0;
+  double seconds = 0.0;
+
+  std::vector<FitParameter> parameters;  // the free ones, in covariance order
+  Eigen::MatrixXd covariance, correlation;
+  int rank = 0;
+  double condition = 0.0;
+  bool identifiable = true;
+  std::vector<std::string> unidentifiable;  // plain sentences
+
+  int observations = 0, free_parameters = 0;
+  double chi2 = 0.0, chi2_reduced = 0.0, aic = 0.0, bic = 0.0;
+  MagnusLaw magnus_law = MagnusLaw::kPaper;
+
+  // Coefficient blocks: key -> (cd, cl, cm) and their sigmas (0 if fixed).
+  std::map<std::string, std::array<double, 3>> coefficients, coefficient_sigmas;
+  std::map<std::string, std::array<bool, 3>> coefficient_free;
+  std::vector<FlightFitResiduals> flight_residuals;
+  std::vector<std::string> warnings, downweighted, notes;
+
+  // Each flight's scenario with the fitted coefficients and launch.
+  std::vector<Scenario> fitted_scenarios;
+  std::vector<std::string> flight_names, flight_objects;
+
+  nlohmann::json report;  // aerofit.fit/1
+};
+
+FitResult FitObservations(const std::vector<Observations>& observations,
+                          const FitSettings& settings);
+
+// The classical frontal-area coefficients of a flight's launch state
+// (MODEL.md 9): CD along V, CL the rest of the aerodynamic force.
+struct ClassicalCoefficients {
+  double cd = 0.0, cl = 0.0, reference_area = 0.0, speed = 0.0;
+};
+ClassicalCoefficients ClassicalAtLaunch(const Scenario& scenario);
+
+// A short human table of a fit (for stderr).
+std::string FitSummary(const FitResult& result);
+
+}  // namespace aerofit
+
+#endif  // AEROFIT_FIT_FIT_PROBLEM_H_

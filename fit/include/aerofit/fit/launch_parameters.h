@@ -1,0 +1,69 @@
+// The per-flight launch block of a fit and the coefficient block of a family
+// or object, and how a flight is simulated from them, generic over T.
+//
+// Launch block (11 values, radians inside, degrees in reports):
+//   0 speed [m/s], 1 pitch, 2 heading, 3 aoa [rad], 4 height, 5 x0, 6 y0 [m],
+//   7-9 spin [rad/s] (in the scenario's spin frame), 10 t0 [s]: the
+//   measurement time of the launch (flight time = measurement time - t0).
+// Coefficient block (3 values): cd, cl, cm.
+#ifndef AEROFIT_FIT_LAUNCH_PARAMETERS_H_
+#define AEROFIT_FIT_LAUNCH_PARAMETERS_H_
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "aerofit/core/flight.h"
+#include "aerofit/core/scenario.h"
+
+namespace aerofit {
+
+constexpr int kLaunchBlockSize = 11;
+constexpr int kCoefficientBlockSize = 3;
+enum LaunchIndex {
+  kSpeed = 0, kPitch, kHeading, kAoa, kHeight, kX0, kY0,
+  kSpinX, kSpinY, kSpinZ, kT0
+};
+
+// The launch block of a scenario (t0 = 0).
+std::array<double, kLaunchBlockSize> LaunchBlockOf(const Scenario& s);
+std::array<double, kCoefficientBlockSize> CoefficientBlockOf(const Scenario& s);
+// Indices in the launch block of a launch name ("spin" has three).
+std::vector<int> LaunchIndicesOf(const std::string& name);
+// "speed", "pitch_deg", ..., "spin_x", "t0": name of each index.
+const char* LaunchIndexName(int index);
+// Factor from block units to report units (degrees for angles).
+double LaunchReportScale(int index);
+
+// The flight of `scenario` with the given blocks (any scalar type), with the
+// model's Magnus law possibly overridden.
+template <typename T>
+FlightResult<T> SimulateWithBlocks(const Scenario& scenario,
+                                   MagnusLaw magnus_law, const T* coef,
+                                   const T* launch,
+                                   const FlightOptions& options,
+                                   const std::vector<T>& sample_times) {
+  FlightModel<T> model;
+  model.body = &scenario.body;
+  model.coefficients.cd = coef[0];
+  model.coefficients.cl = coef[1];
+  model.coefficients.cm = coef[2];
+  model.coefficients.magnus_law = magnus_law;
+  model.air = scenario.air.template cast<T>();
+  model.gravity = scenario.gravity.template cast<T>();
+  LaunchConditions<T> l;
+  l.speed = launch[kSpeed];
+  l.pitch = launch[kPitch];
+  l.heading = launch[kHeading];
+  l.aoa = launch[kAoa];
+  l.height = launch[kHeight];
+  l.x0 = launch[kX0];
+  l.y0 = launch[kY0];
+  l.spin = Vec3<T>(launch[kSpinX], launch[kSpinY], launch[kSpinZ]);
+  l.spin_frame = scenario.launch.spin_frame;
+  return SimulateFlight(model, l, options, sample_times);
+}
+
+}  // namespace aerofit
+
+#endif  // AEROFIT_FIT_LAUNCH_PARAMETERS_H_

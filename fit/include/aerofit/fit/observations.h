@@ -1,0 +1,83 @@
+// Observation files (FORMATS.md `aerofit.observations/1`): what a fit is
+// fitted to. Each flight has a scenario (object, launch guess, coefficient
+// guess) and any mix of endpoints, world points, pixels and video tracks.
+#ifndef AEROFIT_FIT_OBSERVATIONS_H_
+#define AEROFIT_FIT_OBSERVATIONS_H_
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "aerofit/core/scenario.h"
+#include "aerofit/vision/camera_model.h"
+
+namespace aerofit {
+
+// x_end, y_end, t_end (at the flight's event) or y_at_plane (y where the
+// flight crosses the plane_x of its event).
+struct EndpointObservation {
+  std::string quantity;
+  double value = 0.0, sigma = 1.0;
+  // An interval [low, high] is fitted as its midpoint with sigma
+  // (high - low)/sqrt(12) (MODEL.md 9).
+  bool from_interval = false;
+  double low = 0.0, high = 0.0;
+  std::string key;  // JSON path, for reports
+};
+
+struct PointObservation {
+  double t = 0.0;  // video/measurement time [s]; flight time is t - t0
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double sigma = 1.0;  // per coordinate [m]
+};
+
+struct PixelObservation {
+  double t = 0.0;
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  double sigma_px = 1.0;
+  int camera = 0;  // index into Observations::cameras
+};
+
+struct GaussianPrior {
+  double mean = 0.0, sigma = 1.0;  // in the launch block's units
+};
+
+struct FlightObservations {
+  std::string name;
+  std::string object;  // coefficients can be shared or fitted per object
+  Scenario scenario;
+  std::vector<EndpointObservation> endpoints;
+  std::vector<PointObservation> points;
+  std::vector<PixelObservation> pixels;
+  std::vector<std::string> free_launch;  // launch names fitted as nuisances
+  std::map<std::string, GaussianPrior> priors;  // keyed by launch name
+  std::string source;  // file and JSON path of the flight
+  int observation_count() const {
+    return static_cast<int>(endpoints.size() + 3 * points.size() +
+                            2 * pixels.size());
+  }
+};
+
+struct Observations {
+  std::string file;
+  std::vector<CameraModel> cameras;
+  std::map<std::string, int> camera_index;
+  std::vector<FlightObservations> flights;
+  std::vector<std::string> notes;
+};
+
+// Names accepted in `free_launch` and `priors`.
+const std::vector<std::string>& LaunchParameterNames();
+
+// Reads and validates an observations file; relative paths (scenarios,
+// cameras, tracks, meshes) are resolved against its directory. Throws
+// InputError naming the file and key.
+Observations LoadObservations(const std::string& path);
+Observations ParseObservations(const nlohmann::json& json,
+                               const std::string& file,
+                               const std::string& base_dir);
+
+}  // namespace aerofit
+
+#endif  // AEROFIT_FIT_OBSERVATIONS_H_

@@ -1,0 +1,763 @@
+#include "aerofit/fit/fit_problem.h"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "aerofit/core/error.h"
+#include "aerofit/core/wrench.h"
+#include "aerofit/fit/endpoint_residual.h"
+#include "aerofit/fit/launch_parameters.h"
+#include "aerofit/fit/launch_prior_residual.h"
+#include "aerofit/fit/pixel_residual.h"
+#include "aerofit/fit/world_point_residual.h"
+
+namespace aerofit {
+namespace {
+
+const char* kCoefNames[3] = {"cd", "cl", "cm"};
+
+struct FlightRef {
+  const Observations* file;
+  const FlightObservations* flight;
+  std::string block;  // coefficient block key
+};
+
+// One residual block of the problem, and what it measures.
+struct ResidualRef {
+  ceres::ResidualBlockId id;
+  int flight;
+  enum Kind { kEndpoints, kPoints, kPixels, kPrior } kind;
+  std::shared_ptr<ResidualWeights> weights;
+  int per_observation = 1;  // residuals per observation
+};
+
+template <typename Functor>
+ceres::CostFunction* MakeCost(Functor* f, bool numeric) {
+  if (numeric) {
+    return new ceres::NumericDiffCostFunction<Functor, ceres::CENTRAL,
+                                              ceres::DYNAMIC,
+                                              kCoefficientBlockSize,
+                                              kLaunchBlockSize>(
+        f, ceres::TAKE_OWNERSHIP, f->num_residuals());
+  }
+  return new ceres::AutoDiffCostFunction<Functor, ceres::DYNAMIC,
+                                         kCoefficientBlockSize,
+                                         kLaunchBlockSize>(f, f->num_residuals());
+}
+
+bool IsLaunchName(const std::string& s) { return !LaunchIndicesOf(s).empty(); }
+bool IsCoefName(const std::string& s) {
+  return s == "cd" || s == "cl" || s == "cm";
+}
+int CoefIndex(const std::string& s) { return s == "cd" ? 0 : s == "cl" ? 1 : 2; }
+
+std::string Fmt(double v, int digits = 4) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+}  // namespace
+
+ClassicalCoefficients ClassicalAtLaunch(const Scenario& scenario) {
+  ClassicalCoefficients c;
+  const FlightModel<double> model = scenario.Model();
+  const RigidBodyState<double> s0 = InitialState(scenario.launch);
+  const Mat3<double> R = s0.R_WB();
+  const WrenchTerms<double> w = ComputeWrenchTerms(model, s0.v_W, R, s0.w_B);
+  const Vec3<double> V = s0.v_W - scenario.air.wind;
+  const double speed = V.norm();
+  c.speed = speed;
+  if (speed == 0.0) return c;
+  const Vec3<double> aero = w.drag_force + w.lift_force + w.magnus_force;
+  const Vec3<double> Vhat = V / speed;
+  const ElementMesh& mesh = scenario.body.mesh;
+  c.reference_area = mesh.family == ElementFamily::kPrism
+                         ? mesh.planform_area
+                         : mesh.ProjectedArea(R.transpose() * Vhat);
+  const double q = 0.5 * scenario.air.rho * speed * speed * c.reference_area;
+  if (q <= 0.0) return c;
+  const double along = aero.dot(Vhat);
+  c.cd = -along / q;
+  c.cl = (aero - along * Vhat).norm() / q;
+  return c;
+}
+
+FitResult FitObservations(const std::vector<Observations>& observations,
+                          const FitSettings& settings) {
+  const auto start_time = std::chrono::steady_clock::now();
+  FitResult out;
+  std::vector<FlightRef> flights;
+  std::set<std::string> objects, families;
+  for (const Observations& o : observations) {
+    for (const FlightObservations& f : o.flights) {
+      FlightRef ref{&o, &f, ""};
+      families.insert(FamilyName(f.scenario.body.family()));
+      objects.insert(f.object);
+      ref.block = settings.sharing == CoefficientSharing::kFamily
+                      ? FamilyName(f.scenario.body.family())
+                      : f.object;
+      flights.push_back(ref);
+    }
+  }
+  if (flights.empty()) throw InputError("no flights to fit");
+  {
+    std::set<std::string> names;
+    for (const FlightRef& f : flights) {
+      if (!names.insert(f.flight->name).second) {
+        throw InputError(f.flight->source + ": flight name '" + f.flight->name +
+                         "' appears in more than one file; names must be unique");
+      }
+    }
+  }
+
+  // Coefficient blocks, their start values and family.
+  std::map<std::string, std::array<double, 3>> coef;
+  std::map<std::string, ElementFamily> block_family;
+  for (const FlightRef& f : flights) {
+    if (!coef.count(f.block)) {
+      coef[f.block] = CoefficientBlockOf(f.flight->scenario);
+      block_family[f.block] = f.flight->scenario.body.family();
+    } else if (block_family[f.block] != f.flight->scenario.body.family()) {
+      throw InputError(f.flight->source + ": object '" + f.flight->object +
+                       "' has flights of both element families");
+    }
+  }
+  // Magnus law: settings, else the scenarios' (they must agree).
+  MagnusLaw law = flights.front().flight->scenario.coefficients.magnus_law;
+  if (settings.magnus_law) {
+    law = *settings.magnus_law;
+  } else {
+    for (const FlightRef& f : flights) {
+      if (f.flight->scenario.coefficients.magnus_law != law) {
+        throw InputError(f.flight->source +
+                         ": scenarios disagree on magnus_law; choose one with "
+                         "--magnus-law");
+      }
+    }
+  }
+  out.magnus_law = law;
+
+  // Which coefficients and launch quantities are free.
+  std::map<std::string, std::array<bool, 3>> coef_free;
+  std::vector<std::array<bool, kLaunchBlockSize>> launch_free(flights.size());
+  bool launch_override = false;
+  std::vector<std::string> coef_entries;
+  std::vector<std::pair<std::string, std::string>> launch_entries;  // flight, name
+  for (const std::string& e : settings.free) {
+    const auto dot = e.find('.');
+    const std::string head = dot == std::string::npos ? "" : e.substr(0, dot);
+    const std::string tail = dot == std::string::npos ? e : e.substr(dot + 1);
+    if (IsCoefName(tail)) {
+      if (!head.empty() && !coef.count(head) && !families.count(head) &&
+          !objects.count(head)) {
+        throw InputError("--free " + e + ": unknown family or object '" + head +
+                         "' (known: " + [&] {
+                           std::string s;
+                           for (const auto& [k, v] : coef) s += (s.empty() ? "" : ", ") + k;
+                           return s;
+                         }() + ")");
+      }
+      coef_entries.push_back(e);
+    } else if (IsLaunchName(tail)) {
+      if (!head.empty()) {
+        bool found = false;
+        for (const FlightRef& f : flights) found |= f.flight->name == head;
+        if (!found) throw InputError("--free " + e + ": unknown flight '" + head + "'");
+      }
+      launch_override = true;
+      launch_entries.emplace_back(head, tail);
+    } else {
+      throw InputError("--free " + e +
+                       ": expected cd, cl, cm (optionally FAMILY. or OBJECT. "
+                       "before it) or a launch name (speed, pitch_deg, "
+                       "heading_deg, aoa_deg, height, x0, y0, spin, t0)");
+    }
+  }
+  for (auto& [key, c] : coef) {
+    const bool prism = block_family[key] == ElementFamily::kPrism;
+    if (coef_entries.empty()) {
+      coef_free[key] = {true, prism, true};
+    } else {
+      coef_free[key] = {false, false, false};
+    }
+  }
+  for (const std::string& e : coef_entries) {
+    const auto dot = e.find('.');
+    const std::string head = dot == std::string::npos ? "" : e.substr(0, dot);
+    const int i = CoefIndex(dot == std::string::npos ? e : e.substr(dot + 1));
+    for (auto& [key, fr] : coef_free) {
+      const bool match = head.empty() || head == key ||
+                         head == FamilyName(block_family[key]);
+      bool object_match = false;
+      for (const FlightRef& f : flights) {
+        object_match |= f.block == key && f.flight->object == head;
+      }
+      if (match || object_match) fr[i] = true;
+    }
+  }
+  for (auto& [key, fr] : coef_free) {
+    if (block_family[key] == ElementFamily::kSurface && fr[1]) {
+      fr[1] = false;
+      out.warnings.push_back("cl of '" + key +
+                             "' is fixed: surface elements feel no lift, so it "
+                             "cannot be identified");
+    }
+  }
+  for (std::size_t k = 0; k < flights.size(); ++k) {
+    launch_free[k].fill(false);
+    if (!launch_override) {
+      for (const std::string& n : flights[k].flight->free_launch) {
+        for (int i : LaunchIndicesOf(n)) launch_free[k][i] = true;
+      }
+    }
+    for (const auto& [head, name] : launch_entries) {
+      if (head.empty() || head == flights[k].flight->name) {
+        for (int i : LaunchIndicesOf(name)) launch_free[k][i] = true;
+      }
+    }
+  }
+
+  // Start values.
+  std::vector<std::array<double, kLaunchBlockSize>> launch(flights.size());
+  for (std::size_t k = 0; k < flights.size(); ++k) {
+    launch[k] = LaunchBlockOf(flights[k].flight->scenario);
+  }
+  for (auto& [key, c] : coef) {
+    for (int i = 0; i < 3; ++i) {
+      if (coef_free[key][i]) c[i] *= settings.start_factor;
+    }
+  }
+
+  // The problem.
+  ceres::Problem::Options popts;
+  popts.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  popts.manifold_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(popts);
+  auto counter = std::make_shared<SimulationCounter>();
+  std::vector<ResidualRef> residual_refs;
+  for (std::size_t k = 0; k < flights.size(); ++k) {
+    const FlightObservations& f = *flights[k].flight;
+    double* cb = coef[flights[k].block].data();
+    double* lb = launch[k].data();
+    if (!f.endpoints.empty()) {
+      auto w = std::make_shared<ResidualWeights>(f.endpoints.size());
+      auto* functor = new EndpointResidual(&f.scenario, law, f.endpoints, w, counter);
+      residual_refs.push_back({problem.AddResidualBlock(
+                                   MakeCost(functor, settings.numeric_diff),
+                                   nullptr, cb, lb),
+                               static_cast<int>(k), ResidualRef::kEndpoints, w, 1});
+    }
+    if (!f.points.empty()) {
+      auto w = std::make_shared<ResidualWeights>(f.points.size());
+      auto* functor = new WorldPointResidual(&f.scenario, law, f.points, w, counter);
+      residual_refs.push_back({problem.AddResidualBlock(
+                                   MakeCost(functor, settings.numeric_diff),
+                                   nullptr, cb, lb),
+                               static_cast<int>(k), ResidualRef::kPoints, w, 3});
+    }
+    if (!f.pixels.empty()) {
+      auto w = std::make_shared<ResidualWeights>(f.pixels.size());
+      auto* functor = new PixelResidual(&f.scenario, law, &flights[k].file->cameras,
+                                        f.pixels, w, counter);
+      residual_refs.push_back({problem.AddResidualBlock(
+                                   MakeCost(functor, settings.numeric_diff),
+                                   nullptr, cb, lb),
+                               static_cast<int>(k), ResidualRef::kPixels, w, 2});
+    }
+    for (const auto& [name, prior] : f.priors) {
+      const int i = LaunchIndicesOf(name)[0];
+      if (!launch_free[k][i]) continue;  // a prior on a fixed value is moot
+      residual_refs.push_back(
+          {problem.AddResidualBlock(
+               LaunchPriorResidual::Create(i, prior.mean, prior.sigma), nullptr, lb),
+           static_cast<int>(k), ResidualRef::kPrior, nullptr, 1});
+    }
+  }
+  // Fixed entries, bounds, and the order of free parameters.
+  std::vector<double*> blocks;
+  std::vector<std::vector<int>> block_free_indices;
+  for (auto& [key, c] : coef) {
+    std::vector<int> fixed, free;
+    for (int i = 0; i < 3; ++i) (coef_free[key][i] ? free : fixed).push_back(i);
+    if (!problem.HasParameterBlock(c.data())) continue;
+    if (free.empty()) {
+      problem.SetParameterBlockConstant(c.data());
+    } else {
+      if (!fixed.empty()) {
+        problem.SetManifold(c.data(), new ceres::SubsetManifold(3, fixed));
+      }
+      for (int i : free) problem.SetParameterLowerBound(c.data(), i, 0.0);
+      blocks.push_back(c.data());
+      block_free_indices.push_back(free);
+      for (int i : free) {
+        out.parameters.push_back({key + "." + kCoefNames[i], key, i, true, 0, 0});
+      }
+    }
+  }
+  for (std::size_t k = 0; k < flights.size(); ++k) {
+    double* lb = launch[k].data();
+    if (!problem.HasParameterBlock(lb)) continue;
+    std::vector<int> fixed, free;
+    for (int i = 0; i < kLaunchBlockSize; ++i) {
+      (launch_free[k][i] ? free : fixed).push_back(i);
+    }
+    if (free.empty()) {
+      problem.SetParameterBlockConstant(lb);
+    } else {
+      if (!fixed.empty()) {
+        problem.SetManifold(lb, new ceres::SubsetManifold(kLaunchBlockSize, fixed));
+      }
+      if (launch_free[k][kSpeed]) problem.SetParameterLowerBound(lb, kSpeed, 0.0);
+      blocks.push_back(lb);
+      block_free_indices.push_back(free);
+      for (int i : free) {
+        out.parameters.push_back({flights[k].flight->name + "." + LaunchIndexName(i),
+                                  flights[k].flight->name, i, false, 0, 0});
+      }
+    }
+  }
+  out.free_parameters = static_cast<int>(out.parameters.size());
+  for (const FlightRef& f : flights) out.observations += f.flight->observation_count();
+  for (const ResidualRef& r : residual_refs) {
+    if (r.kind == ResidualRef::kPrior) ++out.observations;
+  }
+  if (out.free_parameters == 0) {
+    throw InputError("nothing to fit: no coefficient or launch quantity is free");
+  }
+
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = settings.max_iterations;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
+  options.num_threads = 1;
+  options.minimizer_progress_to_stdout = settings.verbose;
+  ceres::Solver::Summary summary;
+
+  // Robust loss by iterative reweighting of single observations: the fixed
+  // point is the M-estimate of the chosen loss, with one simulation per
+  // flight kept (a Ceres loss would weigh a whole flight at once).
+  const bool robust = settings.robust_loss == "huber" || settings.robust_loss == "cauchy";
+  if (settings.robust_loss != "none" && !robust) {
+    throw InputError("--robust " + settings.robust_loss +
+                     ": expected none, huber or cauchy");
+  }
+  int total_iterations = 0;
+  for (int outer = 0; outer < (robust ? 12 : 1); ++outer) {
+    ceres::Solve(options, &problem, &summary);
+    total_iterations += static_cast<int>(summary.iterations.size());
+    if (!robust || !summary.IsSolutionUsable()) break;
+    double change = 0.0;
+    for (ResidualRef& r : residual_refs) {
+      if (!r.weights) continue;
+      const int n = r.per_observation;
+      std::vector<double> res(r.weights->weight.size() * n);
+      double cost = 0.0;
+      problem.EvaluateResidualBlock(r.id, false, &cost, res.data(), nullptr);
+      for (std::size_t j = 0; j < r.weights->weight.size(); ++j) {
+        double s2 = 0.0;
+        for (int c = 0; c < n; ++c) s2 += res[j * n + c] * res[j * n + c];
+        const double old_w = r.weights->weight[j];
+        const double norm = std::sqrt(s2) / old_w / std::sqrt(n);  // in sigmas
+        const double k = settings.robust_scale;
+        double irls;
+        if (settings.robust_loss == "huber") {
+          irls = norm <= k ? 1.0 : k / norm;
+        } else {
+          irls = 1.0 / (1.0 + (norm / k) * (norm / k));
+        }
+        const double new_w = std::sqrt(irls);
+        change = std::max(change, std::abs(new_w - old_w));
+        r.weights->weight[j] = new_w;
+      }
+    }
+    if (change < 1e-6) break;
+  }
+  out.iterations = total_iterations;
+  out.termination = summary.message;
+  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  out.simulations = counter->simulations.load();
+
+  // Chi-square with the robust weights removed (the data's own misfit).
+  {
+    double chi2 = 0.0;
+    for (ResidualRef& r : residual_refs) {
+      const int nres =
+          problem.GetCostFunctionForResidualBlock(r.id)->num_residuals();
+      std::vector<double> res;
+      res.assign(nres, 0.0);
+      double cost = 0.0;
+      problem.EvaluateResidualBlock(r.id, false, &cost, res.data(), nullptr);
+      double block_chi2 = 0.0;
+      for (int j = 0; j < nres; ++j) {
+        const double w = r.weights ? r.weights->weight[j / r.per_observation] : 1.0;
+        block_chi2 += (res[j] / w) * (res[j] / w);
+      }
+      chi2 += block_chi2;
+      if (r.kind != ResidualRef::kPrior && r.weights) {
+        for (std::size_t j = 0; j < r.weights->weight.size(); ++j) {
+          if (r.weights->weight[j] < 0.999) {
+            const FlightObservations& f = *flights[r.flight].flight;
+            std::string what = r.kind == ResidualRef::kEndpoints
+                                   ? "endpoint " + f.endpoints[j].quantity
+                               : r.kind == ResidualRef::kPoints
+                                   ? "point at t = " + Fmt(f.points[j].t)
+                                   : "pixel at t = " + Fmt(f.pixels[j].t);
+            out.downweighted.push_back(f.name + ": " + what + " (weight " +
+                                       Fmt(r.weights->weight[j] * r.weights->weight[j], 3) + ")");
+          }
+        }
+      }
+    }
+    out.chi2 = chi2;
+  }
+  out.cost = summary.final_cost;
+
+  // Identifiability: SVD of the column-normalised Jacobian at the solution.
+  {
+    ceres::Problem::EvaluateOptions eo;
+    eo.parameter_blocks = blocks;
+    ceres::CRSMatrix crs;
+    double cost = 0.0;
+    problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    for (int r = 0; r < crs.num_rows; ++r) {
+      for (int idx = crs.rows[r]; idx < crs.rows[r + 1]; ++idx) {
+        J(r, crs.cols[idx]) = crs.values[idx];
+      }
+    }
+    const int n = static_cast<int>(J.cols());
+    Eigen::VectorXd scale(n);
+    for (int c = 0; c < n; ++c) {
+      scale[c] = J.col(c).norm();
+      if (scale[c] > 0) J.col(c) /= scale[c];
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    const Eigen::VectorXd s = svd.singularValues();
+    const double smax = s.size() ? s[0] : 0.0;
+    int rank = 0;
+    for (int i = 0; i < s.size(); ++i) {
+      if (s[i] > 1e-8 * smax) ++rank;
+    }
+    for (int c = 0; c < n; ++c) {
+      if (scale[c] == 0.0) {
+        out.unidentifiable.push_back(out.parameters[c].name +
+                                     " has no effect on any observation");
+      }
+    }
+    out.rank = rank;
+    const double smin = s.size() == n && n > 0 ? s[n - 1] : 0.0;
+    out.condition = smin > 0 ? smax / smin : std::numeric_limits<double>::infinity();
+    if (rank < n) {
+      out.identifiable = false;
+      const Eigen::MatrixXd V = svd.matrixV();
+      for (int k = rank; k < n; ++k) {
+        std::vector<std::string> names;
+        for (int c = 0; c < n; ++c) {
+          if (std::abs(V(c, k)) > 0.1) names.push_back(out.parameters[c].name);
+        }
+        std::string sentence;
+        for (std::size_t i = 0; i < names.size(); ++i) {
+          sentence += (i ? (i + 1 == names.size() ? " and " : ", ") : "") + names[i];
+        }
+        if (names.size() > 1) {
+          out.unidentifiable.push_back("the data cannot tell apart " + sentence +
+                                       ": a combination of them leaves every "
+                                       "residual unchanged");
+        } else if (names.size() == 1) {
+          out.unidentifiable.push_back(sentence + " is not determined by the data");
+        }
+      }
+      out.unidentifiable.push_back(
+          "the problem has " + std::to_string(n) + " free parameters but only " +
+          std::to_string(rank) + " independent directions are determined by the " +
+          std::to_string(out.observations) + " observations");
+    } else if (out.condition > 1e8) {
+      out.warnings.push_back("the problem is poorly conditioned (condition number " +
+                             Fmt(out.condition, 3) +
+                             "): standard errors may be unreliable");
+    }
+  }
+
+  // Covariance from Ceres, in the tangent space of the free parameters.
+  const int n = out.free_parameters;
+  out.covariance = Eigen::MatrixXd::Constant(n, n, std::nan(""));
+  if (out.identifiable) {
+    ceres::Covariance::Options copts;
+    copts.algorithm_type = ceres::DENSE_SVD;
+    copts.min_reciprocal_condition_number = 1e-14;
+    copts.num_threads = 1;
+    ceres::Covariance covariance(copts);
+    const std::vector<const double*> cblocks(blocks.begin(), blocks.end());
+    if (covariance.Compute(cblocks, &problem)) {
+      Eigen::MatrixXd C(n, n);
+      covariance.GetCovarianceMatrixInTangentSpace(cblocks, C.data());
+      // Ceres fills row-major; C is column-major and symmetric.
+      out.covariance = C.transpose();
+    } else {
+      out.warnings.push_back("Ceres could not compute the covariance");
+    }
+  }
+  out.correlation = out.covariance;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      out.correlation(i, j) = out.covariance(i, j) /
+                              std::sqrt(out.covariance(i, i) * out.covariance(j, j));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    FitParameter& p = out.parameters[i];
+    const double sigma = std::sqrt(out.covariance(i, i));
+    if (p.coefficient) {
+      p.value = coef[p.block][p.index];
+      p.sigma = sigma;
+      if (p.value <= 1e-12) {
+        out.warnings.push_back(p.name + " is at its lower bound 0: its sigma is "
+                               "that of the unconstrained problem");
+      }
+    } else {
+      int k = 0;
+      while (flights[k].flight->name != p.block) ++k;
+      const double scale = LaunchReportScale(p.index);
+      p.value = launch[k][p.index] * scale;
+      p.sigma = sigma * scale;
+    }
+  }
+  out.coefficients = coef;
+  out.coefficient_free = coef_free;
+  for (const auto& [key, c] : coef) out.coefficient_sigmas[key] = {0, 0, 0};
+  for (const FitParameter& p : out.parameters) {
+    if (p.coefficient) out.coefficient_sigmas[p.block][p.index] = p.sigma;
+  }
+
+  // Information criteria (Gaussian likelihood up to a constant).
+  const int k_eff = out.identifiable ? n : out.rank;
+  const int dof = out.observations - k_eff;
+  out.chi2_reduced = dof > 0 ? out.chi2 / dof : std::nan("");
+  out.aic = out.chi2 + 2.0 * k_eff;
+  out.bic = out.chi2 + k_eff * std::log(std::max(out.observations, 1));
+  if (dof <= 0) {
+    out.warnings.push_back("no degrees of freedom left (" +
+                           std::to_string(out.observations) + " observations, " +
+                           std::to_string(k_eff) +
+                           " determined parameters): the fit passes through the "
+                           "data and its chi-square says nothing about the model");
+  }
+
+  // Fitted scenarios and residuals per flight.
+  for (std::size_t k = 0; k < flights.size(); ++k) {
+    Scenario s = flights[k].flight->scenario;
+    const auto& c = coef[flights[k].block];
+    s.coefficients.cd = c[0];
+    s.coefficients.cl = c[1];
+    s.coefficients.cm = c[2];
+    s.coefficients.magnus_law = law;
+    const auto& l = launch[k];
+    s.launch.speed = l[kSpeed];
+    s.launch.pitch = l[kPitch];
+    s.launch.heading = l[kHeading];
+    s.launch.aoa = l[kAoa];
+    s.launch.height = l[kHeight];
+    s.launch.x0 = l[kX0];
+    s.launch.y0 = l[kY0];
+    s.launch.spin = Vec3<double>(l[kSpinX], l[kSpinY], l[kSpinZ]);
+    out.fitted_scenarios.push_back(s);
+    out.flight_names.push_back(flights[k].flight->name);
+    out.flight_objects.push_back(flights[k].flight->object);
+    FlightFitResiduals fr;
+    fr.name = flights[k].flight->name;
+    for (ResidualRef& r : residual_refs) {
+      if (r.flight != static_cast<int>(k) || r.kind == ResidualRef::kPrior) continue;
+      const int nres = problem.GetCostFunctionForResidualBlock(r.id)->num_residuals();
+      std::vector<double> res(nres);
+      double cost = 0.0;
+      problem.EvaluateResidualBlock(r.id, false, &cost, res.data(), nullptr);
+      double sum_phys = 0.0;
+      const FlightObservations& f = *flights[k].flight;
+      for (int j = 0; j < nres; ++j) {
+        const int o = j / r.per_observation;
+        const double w = r.weights->weight[o];
+        const double normalised = res[j] / w;
+        fr.chi2 += normalised * normalised;
+        const double sigma = r.kind == ResidualRef::kEndpoints ? f.endpoints[o].sigma
+                             : r.kind == ResidualRef::kPoints  ? f.points[o].sigma
+                                                               : f.pixels[o].sigma_px;
+        sum_phys += (normalised * sigma) * (normalised * sigma);
+      }
+      const double rms = nres ? std::sqrt(sum_phys / nres) : 0.0;
+      if (r.kind == ResidualRef::kEndpoints) {
+        fr.n_endpoints = nres;
+        fr.rms_endpoints = rms;
+      } else if (r.kind == ResidualRef::kPoints) {
+        fr.n_points = nres / 3;
+        fr.rms_points_m = rms;
+      } else {
+        fr.n_pixels = nres / 2;
+        fr.rms_pixels = rms;
+      }
+    }
+    out.flight_residuals.push_back(fr);
+  }
+  for (const Observations& o : observations) {
+    for (const std::string& nt : o.notes) out.notes.push_back(o.file + ": " + nt);
+    for (const FlightObservations& f : o.flights) {
+      for (const EndpointObservation& e : f.endpoints) {
+        if (e.from_interval) {
+          out.notes.push_back(f.name + ": " + e.quantity + " interval [" +
+                              Fmt(e.low) + ", " + Fmt(e.high) +
+                              "] fitted as its midpoint " + Fmt(e.value) +
+                              " with sigma (b - a)/sqrt(12) = " + Fmt(e.sigma));
+        }
+        if (e.quantity == "y_at_plane") {
+          out.notes.push_back(f.name + ": y_at_plane is y where the flight, "
+                              "continued below the ground if need be, crosses "
+                              "its plane");
+        }
+      }
+    }
+  }
+  if (!out.converged) {
+    out.warnings.push_back("the solver did not converge: " + summary.message);
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                              start_time).count();
+
+  // The report (aerofit.fit/1).
+  nlohmann::json j;
+  j["format"] = "aerofit.fit/1";
+  j["converged"] = out.converged;
+  j["termination"] = out.termination;
+  j["cost"] = out.cost;
+  j["iterations"] = out.iterations;
+  j["simulations"] = out.simulations;
+  j["seconds"] = out.seconds;
+  j["differentiation"] = settings.numeric_diff ? "numeric (central)" : "autodiff (ceres::Jet)";
+  nlohmann::json blocks_json;
+  for (const auto& [key, c] : coef) {
+    nlohmann::json b;
+    for (int i = 0; i < 3; ++i) {
+      if (block_family[key] == ElementFamily::kSurface && i == 1) continue;
+      nlohmann::json v = {{"value", c[i]}, {"free", coef_free[key][i]}};
+      if (coef_free[key][i]) {
+        const double sg = out.coefficient_sigmas[key][i];
+        v["sigma"] = std::isfinite(sg) ? nlohmann::json(sg) : nlohmann::json(nullptr);
+      }
+      b[kCoefNames[i]] = v;
+    }
+    b["family"] = FamilyName(block_family[key]);
+    blocks_json[key] = b;
+  }
+  if (settings.sharing == CoefficientSharing::kFamily) {
+    j["families"] = blocks_json;
+  } else {
+    j["objects"] = blocks_json;
+  }
+  nlohmann::json classical;
+  for (std::size_t k = 0; k < out.fitted_scenarios.size(); ++k) {
+    const std::string& obj = out.flight_objects[k];
+    if (classical.contains(obj)) continue;
+    const ClassicalCoefficients cc = ClassicalAtLaunch(out.fitted_scenarios[k]);
+    classical[obj] = {{"cd", cc.cd}, {"cl", cc.cl},
+                      {"reference_area", cc.reference_area},
+                      {"at", "launch of " + out.flight_names[k] + ", |V| = " + Fmt(cc.speed) + " m/s"}};
+  }
+  j["classical"] = classical;
+  const auto sanitize = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  j["model"] = {{"magnus_law", MagnusLawName(law)},
+                {"aic", out.aic},
+                {"bic", out.bic},
+                {"chi2", out.chi2},
+                {"chi2_reduced", sanitize(out.chi2_reduced)},
+                {"dof", dof},
+                {"observations", out.observations},
+                {"free_parameters", n},
+                {"sharing", settings.sharing == CoefficientSharing::kFamily ? "family" : "object"}};
+  nlohmann::json names = nlohmann::json::array(), cov = nlohmann::json::array(),
+                 cor = nlohmann::json::array();
+  for (int a = 0; a < n; ++a) {
+    names.push_back(out.parameters[a].name);
+    nlohmann::json row = nlohmann::json::array(), crow = nlohmann::json::array();
+    for (int b = 0; b < n; ++b) {
+      row.push_back(sanitize(out.covariance(a, b)));
+      crow.push_back(sanitize(out.correlation(a, b)));
+    }
+    cov.push_back(row);
+    cor.push_back(crow);
+  }
+  j["covariance"] = {{"parameters", names},   {"matrix", cov},
+                     {"correlation", cor},    {"rank", out.rank},
+                     {"condition", sanitize(out.condition)},
+                     {"identifiable", out.identifiable},
+                     {"units", "block units: coefficients, m/s, rad, m, rad/s, s"}};
+  if (!out.identifiable) j["unidentifiable"] = out.unidentifiable;
+  nlohmann::json nuisance = nlohmann::json::object();
+  for (const FitParameter& p : out.parameters) {
+    if (p.coefficient) continue;
+    nuisance[p.block][LaunchIndexName(p.index)] = {{"value", p.value},
+                                                   {"sigma", sanitize(p.sigma)}};
+  }
+  j["nuisance"] = nuisance;
+  nlohmann::json residuals = {{"chi2", out.chi2}, {"flights", nlohmann::json::object()}};
+  for (const FlightFitResiduals& fr : out.flight_residuals) {
+    nlohmann::json f = {{"chi2", fr.chi2}};
+    if (fr.n_endpoints) f["endpoints"] = {{"n", fr.n_endpoints}, {"rms", fr.rms_endpoints}};
+    if (fr.n_points) f["points"] = {{"n", fr.n_points}, {"rms_m", fr.rms_points_m}};
+    if (fr.n_pixels) f["pixels"] = {{"n", fr.n_pixels}, {"rms_px", fr.rms_pixels}};
+    residuals["flights"][fr.name] = f;
+  }
+  j["residuals"] = residuals;
+  j["robust_loss"] = {{"loss", settings.robust_loss}, {"scale_sigma", settings.robust_scale},
+                      {"downweighted", out.downweighted}};
+  j["warnings"] = out.warnings;
+  j["notes"] = out.notes;
+  out.report = j;
+  return out;
+}
+
+std::string FitSummary(const FitResult& r) {
+  std::ostringstream s;
+  s << "fit: " << (r.converged ? "converged" : "DID NOT CONVERGE") << " in "
+    << r.iterations << " iterations, " << r.simulations << " simulations, "
+    << Fmt(r.seconds, 3) << " s; magnus law " << MagnusLawName(r.magnus_law) << "\n";
+  s << "  parameter                 value        sigma\n";
+  for (const FitParameter& p : r.parameters) {
+    char b[160];
+    std::snprintf(b, sizeof b, "  %-24s %-12.6g %-12.4g\n", p.name.c_str(),
+                  p.value, p.sigma);
+    s << b;
+  }
+  char b[200];
+  std::snprintf(b, sizeof b,
+                "  chi2 %.4g, %d observations, %d free, reduced chi2 %.4g, AIC "
+                "%.4g, BIC %.4g, rank %d, condition %.3g\n",
+                r.chi2, r.observations, r.free_parameters, r.chi2_reduced, r.aic,
+                r.bic, r.rank, r.condition);
+  s << b;
+  for (const FlightFitResiduals& f : r.flight_residuals) {
+    s << "  " << f.name << ":";
+    if (f.n_endpoints) s << " endpoints rms " << Fmt(f.rms_endpoints);
+    if (f.n_points) s << " points rms " << Fmt(f.rms_points_m) << " m";
+    if (f.n_pixels) s << " pixels rms " << Fmt(f.rms_pixels) << " px";
+    s << "\n";
+  }
+  if (!r.identifiable) {
+    s << "  NOT IDENTIFIABLE:\n";
+    for (const std::string& u : r.unidentifiable) s << "    " << u << "\n";
+  }
+  for (const std::string& w : r.warnings) s << "  warning: " << w << "\n";
+  for (const std::string& d : r.downweighted) s << "  down-weighted: " << d << "\n";
+  return s.str();
+}
+
+}  // namespace aerofit

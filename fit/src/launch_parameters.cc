@@ -1,0 +1,46 @@
+#include "aerofit/fit/launch_parameters.h"
+
+#include <numbers>
+
+namespace aerofit {
+
+std::array<double, kLaunchBlockSize> LaunchBlockOf(const Scenario& s) {
+  const LaunchConditions<double>& l = s.launch;
+  return {l.speed, l.pitch, l.heading, l.aoa, l.height, l.x0, l.y0,
+          l.spin[0], l.spin[1], l.spin[2], 0.0};
+}
+
+std::array<double, kCoefficientBlockSize> CoefficientBlockOf(const Scenario& s) {
+  return {s.coefficients.cd, s.coefficients.cl, s.coefficients.cm};
+}
+
+std::vector<int> LaunchIndicesOf(const std::string& name) {
+  if (name == "speed") return {kSpeed};
+  if (name == "pitch_deg") return {kPitch};
+  if (name == "heading_deg") return {kHeading};
+  if (name == "aoa_deg") return {kAoa};
+  if (name == "height") return {kHeight};
+  if (name == "x0") return {kX0};
+  if (name == "y0") return {kY0};
+  if (name == "spin") return {kSpinX, kSpinY, kSpinZ};
+  if (name == "spin_x") return {kSpinX};
+  if (name == "spin_y") return {kSpinY};
+  if (name == "spin_z") return {kSpinZ};
+  if (name == "t0") return {kT0};
+  return {};
+}
+
+const char* LaunchIndexName(int index) {
+  static const char* names[kLaunchBlockSize] = {
+      "speed", "pitch_deg", "heading_deg", "aoa_deg", "height", "x0",
+      "y0",    "spin_x",    "spin_y",      "spin_z",  "t0"};
+  return names[index];
+}
+
+double LaunchReportScale(int index) {
+  return (index == kPitch || index == kHeading || index == kAoa)
+             ? 180.0 / std::numbers::pi
+             : 1.0;
+}
+
+}  // namespace aerofit

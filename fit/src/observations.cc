@@ -1,0 +1,274 @@
+#include "aerofit/fit/observations.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include "aerofit/core/error.h"
+#include "aerofit/core/json_input.h"
+#include "aerofit/fit/launch_parameters.h"
+#include "aerofit/vision/track.h"
+
+namespace aerofit {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Resolve(const std::string& base_dir, const std::string& p) {
+  fs::path path(p);
+  if (path.is_relative() && !base_dir.empty()) path = fs::path(base_dir) / path;
+  return path.string();
+}
+
+std::string Index(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+EndpointObservation ParseEndpoint(JsonReader& r, const std::string& quantity) {
+  EndpointObservation e;
+  e.quantity = quantity;
+  e.key = r.path();
+  if (r.Has("interval")) {
+    if (r.Has("value") || r.Has("sigma")) {
+      r.Fail("interval", "give `interval` or `value` and `sigma`, not both");
+    }
+    const std::vector<double> iv = r.NumberArray("interval");
+    if (iv.size() != 2) r.FailValue("interval", "[a, b]");
+    if (!(iv[0] < iv[1])) {
+      r.FailValue("interval", "[a, b] with a < b");
+    }
+    e.from_interval = true;
+    e.low = iv[0];
+    e.high = iv[1];
+    e.value = 0.5 * (iv[0] + iv[1]);
+    e.sigma = (iv[1] - iv[0]) / std::sqrt(12.0);
+  } else {
+    e.value = r.Number("value");
+    e.sigma = r.PositiveNumber("sigma");
+  }
+  r.Finish();
+  return e;
+}
+
+double PositiveSigma(const nlohmann::json& v, const std::string& file,
+                     const std::string& path) {
+  const double s = FiniteNumber(v, file, path);
+  if (!(s > 0.0)) {
+    throw InputError(file + ": key '" + path + "': expected a sigma > 0");
+  }
+  return s;
+}
+
+FlightObservations ParseFlight(const nlohmann::json& j, const std::string& file,
+                               const std::string& path,
+                               const std::string& base_dir,
+                               const Observations& obs) {
+  JsonReader r(j, file, path);
+  FlightObservations f;
+  f.source = file + ": " + path;
+  // The scenario: a file or an inline object.
+  const nlohmann::json& sj = r.Value("scenario");
+  if (sj.is_string()) {
+    const std::string sp = Resolve(base_dir, sj.get<std::string>());
+    if (!fs::exists(sp)) {
+      r.Fail("scenario", "scenario file '" + sp + "' does not exist");
+    }
+    f.scenario = LoadScenario(sp);
+  } else if (sj.is_object()) {
+    f.scenario = ParseScenario(sj, file, r.PathOf("scenario"), base_dir);
+  } else {
+    r.FailValue("scenario", "a scenario file name or an inline scenario object");
+  }
+  f.name = r.Has("name") ? r.String("name") : f.scenario.name;
+  if (f.name.empty()) r.FailValue("name", "a non-empty name");
+  f.object = r.Has("object") ? r.String("object") : f.name;
+  if (f.object.empty()) r.FailValue("object", "a non-empty object name");
+  if (f.object.find('.') != std::string::npos ||
+      f.name.find('.') != std::string::npos) {
+    r.Fail(r.Has("object") ? "object" : "name",
+           "names may not contain '.' (it separates names in --free)");
+  }
+
+  if (r.Has("endpoints")) {
+    const nlohmann::json& ej = r.Value("endpoints");
+    JsonReader er(ej, file, r.PathOf("endpoints"));
+    for (const char* q : {"x_end", "y_end", "t_end", "y_at_plane"}) {
+      if (!er.Has(q)) continue;
+      JsonReader qr = er.Object(q);
+      f.endpoints.push_back(ParseEndpoint(qr, q));
+      if (std::string(q) == "y_at_plane" &&
+          f.scenario.options.event.kind != EventKind::kPlaneX) {
+        er.Fail(q, "y_at_plane needs a scenario whose event is plane_x");
+      }
+    }
+    er.Finish();
+  }
+  if (r.Has("points")) {
+    const nlohmann::json& pj = r.Value("points");
+    if (!pj.is_array()) r.FailValue("points", "an array of {t, position, sigma}");
+    for (std::size_t i = 0; i < pj.size(); ++i) {
+      JsonReader pr(pj[i], file, Index(r.PathOf("points"), i));
+      PointObservation p;
+      p.t = pr.Number("t");
+      p.position = pr.Vector3("position");
+      p.sigma = pr.PositiveNumber("sigma");
+      pr.Finish();
+      f.points.push_back(p);
+    }
+  }
+  auto camera_of = [&](JsonReader& pr, const std::string& key) {
+    const std::string name = pr.String(key);
+    const auto it = obs.camera_index.find(name);
+    if (it == obs.camera_index.end()) {
+      pr.FailValue(key, "the name of a camera in `cameras`");
+    }
+    return it->second;
+  };
+  if (r.Has("pixels")) {
+    const nlohmann::json& pj = r.Value("pixels");
+    if (!pj.is_array()) r.FailValue("pixels", "an array of {t, uv, sigma_px, camera}");
+    for (std::size_t i = 0; i < pj.size(); ++i) {
+      JsonReader pr(pj[i], file, Index(r.PathOf("pixels"), i));
+      PixelObservation p;
+      p.t = pr.Number("t");
+      const std::vector<double> uv = pr.NumberArray("uv");
+      if (uv.size() != 2) pr.FailValue("uv", "[u, v]");
+      p.uv = Eigen::Vector2d(uv[0], uv[1]);
+      p.sigma_px = pr.PositiveNumber("sigma_px");
+      p.camera = camera_of(pr, "camera");
+      pr.Finish();
+      f.pixels.push_back(p);
+    }
+  }
+  if (r.Has("track")) {
+    JsonReader tr = r.Object("track");
+    const std::string tp = Resolve(base_dir, tr.String("path"));
+    if (!fs::exists(tp)) tr.Fail("path", "track file '" + tp + "' does not exist");
+    const int cam = camera_of(tr, "camera");
+    tr.Finish();
+    const Track track = LoadTrack(tp);
+    int used = 0;
+    for (const TrackFrame& fr : track.frames) {
+      if (fr.status != TrackStatus::kDetected) continue;
+      f.pixels.push_back(PixelObservation{fr.t, fr.uv, fr.sigma_px, cam});
+      ++used;
+    }
+    if (used == 0) {
+      throw InputError(tp + ": the track has no detected frame to fit");
+    }
+  }
+  if (r.Has("free_launch")) {
+    const nlohmann::json& fl = r.Value("free_launch");
+    if (!fl.is_array()) r.FailValue("free_launch", "an array of launch names");
+    for (std::size_t i = 0; i < fl.size(); ++i) {
+      const std::string key = Index(r.PathOf("free_launch"), i);
+      if (!fl[i].is_string() || LaunchIndicesOf(fl[i].get<std::string>()).empty()) {
+        throw InputError(file + ": key '" + key +
+                         "': expected one of speed, pitch_deg, heading_deg, "
+                         "aoa_deg, height, x0, y0, spin, t0");
+      }
+      f.free_launch.push_back(fl[i].get<std::string>());
+    }
+  }
+  if (r.Has("priors")) {
+    const nlohmann::json& pj = r.Value("priors");
+    JsonReader pr(pj, file, r.PathOf("priors"));
+    for (auto it = pj.begin(); it != pj.end(); ++it) {
+      if (!it.key().empty() && it.key()[0] == '_') continue;
+      const std::vector<int> idx = LaunchIndicesOf(it.key());
+      if (idx.size() != 1) {
+        pr.Fail(it.key(), "priors are given for speed, pitch_deg, heading_deg, "
+                          "aoa_deg, height, x0, y0, spin_x, spin_y, spin_z or t0");
+      }
+      JsonReader one = pr.Object(it.key());
+      GaussianPrior g;
+      g.mean = one.Number("value") / LaunchReportScale(idx[0]);
+      g.sigma = one.PositiveNumber("sigma") / LaunchReportScale(idx[0]);
+      one.Finish();
+      f.priors[it.key()] = g;
+    }
+    pr.Finish();
+  }
+  r.Finish();
+  if (f.observation_count() == 0) {
+    throw InputError(file + ": key '" + path +
+                     "': the flight has no observations (endpoints, points, "
+                     "pixels or track)");
+  }
+  return f;
+}
+
+}  // namespace
+
+const std::vector<std::string>& LaunchParameterNames() {
+  static const std::vector<std::string> names = {
+      "speed", "pitch_deg", "heading_deg", "aoa_deg", "height", "x0",
+      "y0",    "spin",      "t0"};
+  return names;
+}
+
+Observations ParseObservations(const nlohmann::json& json,
+                               const std::string& file,
+                               const std::string& base_dir) {
+  JsonReader root(json, file, "");
+  Observations obs;
+  obs.file = file;
+  if (root.String("format") != "aerofit.observations/1") {
+    root.FailValue("format", "\"aerofit.observations/1\"");
+  }
+  if (root.Has("cameras")) {
+    const nlohmann::json& cj = root.Value("cameras");
+    if (!cj.is_object()) root.FailValue("cameras", "an object of named cameras");
+    for (auto it = cj.begin(); it != cj.end(); ++it) {
+      if (!it.key().empty() && it.key()[0] == '_') continue;
+      const std::string key = "cameras." + it.key();
+      CameraModel cam;
+      if (it.value().is_string()) {
+        const std::string cp = Resolve(base_dir, it.value().get<std::string>());
+        if (!fs::exists(cp)) {
+          throw InputError(file + ": key '" + key + "': camera file '" + cp +
+                           "' does not exist");
+        }
+        cam = LoadCamera(cp);
+      } else if (it.value().is_object()) {
+        cam = ParseCamera(it.value(), file, key);
+      } else {
+        throw InputError(file + ": key '" + key +
+                         "': expected a camera file name or a camera object");
+      }
+      cam.name = it.key();
+      obs.camera_index[it.key()] = static_cast<int>(obs.cameras.size());
+      obs.cameras.push_back(cam);
+    }
+  }
+  const nlohmann::json& fj = root.Value("flights");
+  if (!fj.is_array() || fj.empty()) {
+    root.FailValue("flights", "a non-empty array of flights");
+  }
+  for (std::size_t i = 0; i < fj.size(); ++i) {
+    obs.flights.push_back(ParseFlight(fj[i], file, Index("flights", i), base_dir, obs));
+  }
+  std::map<std::string, int> seen;
+  for (const FlightObservations& f : obs.flights) {
+    if (seen[f.name]++) {
+      throw InputError(file + ": flight name '" + f.name +
+                       "' is used twice (names must be unique)");
+    }
+  }
+  if (root.Has("notes")) {
+    const nlohmann::json& n = root.Value("notes");
+    if (n.is_array()) {
+      for (const auto& s : n) {
+        if (s.is_string()) obs.notes.push_back(s.get<std::string>());
+      }
+    }
+  }
+  root.Finish();
+  return obs;
+}
+
+Observations LoadObservations(const std::string& path) {
+  const nlohmann::json j = LoadJsonFile(path);
+  return ParseObservations(j, path, fs::path(path).parent_path().string());
+}
+
+}  // namespace aerofit

@@ -1,0 +1,96 @@
+// aerofit fit OBSERVATIONS.json... [--free cd,cl,cm,...] [--out fit.json]
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "aerofit/core/atomic_file.h"
+#include "aerofit/core/error.h"
+#include "aerofit/fit/fit_problem.h"
+#include "aerofit/fit/observations.h"
+#include "command.h"
+
+namespace aerofit::cli {
+namespace {
+
+struct FitOptions {
+  std::vector<std::string> files;
+  std::vector<std::string> free;
+  std::string out = "-";
+  std::string magnus_law;
+  bool per_object = false;
+  std::string robust = "none";
+  double robust_scale = 2.0;
+  int max_iterations = 200;
+  bool numeric = false;
+  bool verbose = false;
+};
+
+std::vector<std::string> SplitCommas(const std::vector<std::string>& in) {
+  std::vector<std::string> out;
+  for (const std::string& s : in) {
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (!item.empty()) out.push_back(item);
+    }
+  }
+  return out;
+}
+
+int RunFit(const FitOptions& o) {
+  std::vector<Observations> obs;
+  for (const std::string& f : o.files) obs.push_back(LoadObservations(f));
+  FitSettings s;
+  s.free = SplitCommas(o.free);
+  if (!o.magnus_law.empty()) {
+    MagnusLaw law;
+    if (!ParseMagnusLaw(o.magnus_law, &law)) {
+      throw InputError("--magnus-law " + o.magnus_law + ": expected paper or linear");
+    }
+    s.magnus_law = law;
+  }
+  s.sharing = o.per_object ? CoefficientSharing::kObject : CoefficientSharing::kFamily;
+  s.robust_loss = o.robust;
+  s.robust_scale = o.robust_scale;
+  s.max_iterations = o.max_iterations;
+  s.numeric_diff = o.numeric;
+  s.verbose = o.verbose;
+  const FitResult r = FitObservations(obs, s);
+  std::cerr << FitSummary(r);
+  if (!r.converged) {
+    std::cerr << "aerofit fit: the fit did not converge; no result written\n";
+    return 1;
+  }
+  WriteFileAtomically(o.out, r.report.dump(2) + "\n");
+  return 0;
+}
+
+const bool registered = RegisterCommand(
+    {"fit", 30, [](CLI::App& app) -> std::function<int()> {
+       auto o = std::make_shared<FitOptions>();
+       CLI::App* sub = app.add_subcommand(
+           "fit", "Fit elemental coefficients (and launch nuisances) to observations");
+       sub->footer(
+           "Examples:\n"
+           "  aerofit fit datasets/paper/observations/balls.json --free cd,cm --out balls_fit.json\n"
+           "  aerofit fit datasets/paper/observations/frisbee.json --magnus-law linear --out -\n"
+           "--free takes cd, cl, cm (for every block), FAMILY.cd or OBJECT.cm, and launch\n"
+           "names (speed, pitch_deg, heading_deg, aoa_deg, height, x0, y0, spin, t0), optionally\n"
+           "FLIGHT.speed; launch names given here replace each flight's free_launch.");
+       sub->add_option("observations", o->files, "Observation files (aerofit.observations/1)")
+           ->required();
+       sub->add_option("--free", o->free, "Free parameters, comma-separated");
+       sub->add_option("--out", o->out, "Fit result JSON (- for stdout)");
+       sub->add_option("--magnus-law", o->magnus_law, "paper or linear (default: the scenarios')");
+       sub->add_flag("--per-object", o->per_object,
+                     "Coefficients per object instead of per element family");
+       sub->add_option("--robust", o->robust, "Robust loss for single observations: none, huber, cauchy");
+       sub->add_option("--robust-scale", o->robust_scale, "Robust loss scale in sigmas (default 2)");
+       sub->add_option("--max-iterations", o->max_iterations, "Solver iterations (default 200)");
+       sub->add_flag("--numeric-diff", o->numeric, "Central differences instead of autodiff (for comparison)");
+       sub->add_flag("--verbose", o->verbose, "Print the solver's progress");
+       return [o] { return RunFit(*o); };
+     }});
+
+}  // namespace
+}  // namespace aerofit::cli
