@@ -15,6 +15,7 @@ file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_be
 if(bench_sources)
   add_executable(aerofit_bench ${bench_sources})
   target_link_libraries(aerofit_bench PRIVATE aerofit::core Ceres::ceres benchmark::benchmark benchmark::benchmark_main aerofit_options)
+  target_compile_definitions(aerofit_bench PRIVATE AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   foreach(lib fit vision)
     if(TARGET aerofit_${lib})
       target_link_libraries(aerofit_bench PRIVATE aerofit::${lib})

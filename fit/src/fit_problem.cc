@@ -35,8 +35,26 @@ struct ResidualRef {
   int flight;
   enum Kind { kEndpoints, kPoints, kPixels, kPrior } kind;
   std::shared_ptr<ResidualWeights> weights;
-  int per_observation = 1;  // residuals per observation
+  // The observation (index into the functor's list) of each residual.
+  std::vector<int> observation_of;
 };
+
+std::vector<int> ObservationMap(int observations, int per_observation) {
+  std::vector<int> m;
+  for (int o = 0; o < observations; ++o) {
+    for (int k = 0; k < per_observation; ++k) m.push_back(o);
+  }
+  return m;
+}
+
+std::vector<int> EndpointMap(const std::vector<EndpointObservation>& e) {
+  std::vector<int> m;
+  for (std::size_t o = 0; o < e.size(); ++o) {
+    m.push_back(static_cast<int>(o));
+    if (e[o].quantity == "y_at_plane") m.push_back(static_cast<int>(o));
+  }
+  return m;
+}
 
 template <typename Functor>
 ceres::CostFunction* MakeCost(Functor* f, bool numeric) {
@@ -253,7 +271,8 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       residual_refs.push_back({problem.AddResidualBlock(
                                    MakeCost(functor, settings.numeric_diff),
                                    nullptr, cb, lb),
-                               static_cast<int>(k), ResidualRef::kEndpoints, w, 1});
+                               static_cast<int>(k), ResidualRef::kEndpoints, w,
+                               EndpointMap(f.endpoints)});
     }
     if (!f.points.empty()) {
       auto w = std::make_shared<ResidualWeights>(f.points.size());
@@ -261,7 +280,8 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       residual_refs.push_back({problem.AddResidualBlock(
                                    MakeCost(functor, settings.numeric_diff),
                                    nullptr, cb, lb),
-                               static_cast<int>(k), ResidualRef::kPoints, w, 3});
+                               static_cast<int>(k), ResidualRef::kPoints, w,
+                               ObservationMap(static_cast<int>(f.points.size()), 3)});
     }
     if (!f.pixels.empty()) {
       auto w = std::make_shared<ResidualWeights>(f.pixels.size());
@@ -270,7 +290,8 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       residual_refs.push_back({problem.AddResidualBlock(
                                    MakeCost(functor, settings.numeric_diff),
                                    nullptr, cb, lb),
-                               static_cast<int>(k), ResidualRef::kPixels, w, 2});
+                               static_cast<int>(k), ResidualRef::kPixels, w,
+                               ObservationMap(static_cast<int>(f.pixels.size()), 2)});
     }
     for (const auto& [name, prior] : f.priors) {
       const int i = LaunchIndicesOf(name)[0];
@@ -278,7 +299,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       residual_refs.push_back(
           {problem.AddResidualBlock(
                LaunchPriorResidual::Create(i, prior.mean, prior.sigma), nullptr, lb),
-           static_cast<int>(k), ResidualRef::kPrior, nullptr, 1});
+           static_cast<int>(k), ResidualRef::kPrior, nullptr, {0}});
     }
   }
   // Fixed entries, bounds, and the order of free parameters.
@@ -359,25 +380,27 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     double change = 0.0;
     for (ResidualRef& r : residual_refs) {
       if (!r.weights) continue;
-      const int n = r.per_observation;
-      std::vector<double> res(r.weights->weight.size() * n);
+      const std::size_t nobs = r.weights->weight.size();
+      std::vector<double> res(r.observation_of.size());
       double cost = 0.0;
       problem.EvaluateResidualBlock(r.id, false, &cost, res.data(), nullptr);
-      for (std::size_t j = 0; j < r.weights->weight.size(); ++j) {
-        double s2 = 0.0;
-        for (int c = 0; c < n; ++c) s2 += res[j * n + c] * res[j * n + c];
-        const double old_w = r.weights->weight[j];
-        const double norm = std::sqrt(s2) / old_w / std::sqrt(n);  // in sigmas
+      std::vector<double> s2(nobs, 0.0);
+      std::vector<int> count(nobs, 0);
+      for (std::size_t j = 0; j < res.size(); ++j) {
+        s2[r.observation_of[j]] += res[j] * res[j];
+        ++count[r.observation_of[j]];
+      }
+      for (std::size_t o = 0; o < nobs; ++o) {
+        const double old_w = r.weights->weight[o];
+        // The observation's misfit in sigmas (RMS over its coordinates).
+        const double norm = std::sqrt(s2[o] / count[o]) / old_w;
         const double k = settings.robust_scale;
-        double irls;
-        if (settings.robust_loss == "huber") {
-          irls = norm <= k ? 1.0 : k / norm;
-        } else {
-          irls = 1.0 / (1.0 + (norm / k) * (norm / k));
-        }
+        const double irls = settings.robust_loss == "huber"
+                                ? (norm <= k ? 1.0 : k / norm)
+                                : 1.0 / (1.0 + (norm / k) * (norm / k));
         const double new_w = std::sqrt(irls);
         change = std::max(change, std::abs(new_w - old_w));
-        r.weights->weight[j] = new_w;
+        r.weights->weight[o] = new_w;
       }
     }
     if (change < 1e-6) break;
@@ -386,6 +409,16 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   out.termination = summary.message;
   out.converged = summary.termination_type == ceres::CONVERGENCE;
   out.simulations = counter->simulations.load();
+  if (!summary.IsSolutionUsable()) {
+    // Nothing trustworthy to report: the caller exits 1 and writes nothing.
+    out.converged = false;
+    out.warnings.push_back("the solver failed: " + summary.message +
+                           " (a flight that never reaches its event, or a "
+                           "point behind a camera, makes an evaluation fail)");
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                start_time).count();
+    return out;
+  }
 
   // Chi-square with the robust weights removed (the data's own misfit).
   {
@@ -399,7 +432,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       problem.EvaluateResidualBlock(r.id, false, &cost, res.data(), nullptr);
       double block_chi2 = 0.0;
       for (int j = 0; j < nres; ++j) {
-        const double w = r.weights ? r.weights->weight[j / r.per_observation] : 1.0;
+        const double w = r.weights ? r.weights->weight[r.observation_of[j]] : 1.0;
         block_chi2 += (res[j] / w) * (res[j] / w);
       }
       chi2 += block_chi2;
@@ -584,7 +617,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       double sum_phys = 0.0;
       const FlightObservations& f = *flights[k].flight;
       for (int j = 0; j < nres; ++j) {
-        const int o = j / r.per_observation;
+        const int o = r.observation_of[j];
         const double w = r.weights->weight[o];
         const double normalised = res[j] / w;
         fr.chi2 += normalised * normalised;

@@ -19,6 +19,9 @@
 #define AEROFIT_CORE_WRENCH_H_
 
 #include <cmath>
+#include <concepts>
+#include <type_traits>
+#include <utility>
 
 #include "aerofit/core/air.h"
 #include "aerofit/core/body.h"
@@ -115,6 +118,27 @@ void AccumulateElementsDouble(const ElementMesh& mesh, const Vec3<double>& U,
                               const Vec3<double>& w, const Vec3<double>& up,
                               bool with_lift, ElementSums<double>* sums);
 
+// The same sums in double together with their Jacobian with respect to the
+// inputs: rows drag_u, drag_cu, lift_n, lift_cn (3 each); columns U, w (3
+// each). The Jacobian comes from hand-derived per-element derivatives
+// (docs/MODEL_NOTES.md, "Jets through the element loop"), so its cost does
+// not grow with the number of derivatives a Jet carries.
+using ElementJacobian = Eigen::Matrix<double, 12, 6>;
+void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
+                                const Vec3<double>& w, const Vec3<double>& up,
+                                bool with_lift, ElementSums<double>* sums,
+                                ElementJacobian* jacobian);
+
+// A ceres::Jet-like scalar over double: value `a`, derivative vector `v`.
+template <typename T>
+concept FirstOrderJet = requires(const T& x) {
+  { x.a } -> std::convertible_to<double>;
+  x.v;
+} && std::is_same_v<std::remove_cvref_t<decltype(std::declval<T>().a)>, double>;
+
+// Sums for any scalar. Jets take the fast path: values and the 12x6
+// Jacobian in double, then the chain rule onto the Jets' derivative parts
+// (exactly the derivative the generic loop would give; tested).
 template <typename T>
 inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
                            const Vec3<T>& w, const Vec3<T>& up,
@@ -122,6 +146,31 @@ inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
   const bool with_lift = mesh.family == ElementFamily::kPrism;
   if constexpr (std::is_same_v<T, double>) {
     AccumulateElementsDouble(mesh, U, w, up, with_lift, sums);
+  } else if constexpr (FirstOrderJet<T>) {
+    using Derivative = std::remove_cvref_t<decltype(std::declval<T>().v)>;
+    constexpr int N = Derivative::RowsAtCompileTime;
+    const Vec3<double> Ud = ValueOf(U), wd = ValueOf(w), upd = ValueOf(up);
+    ElementSums<double> sd;
+    ElementJacobian J;
+    AccumulateElementsJacobian(mesh, Ud, wd, upd, with_lift, &sd, &J);
+    Eigen::Matrix<double, 6, N> din(6, U[0].v.size());
+    for (int i = 0; i < 3; ++i) {
+      din.row(i) = U[i].v.transpose();
+      din.row(3 + i) = w[i].v.transpose();
+    }
+    const Eigen::Matrix<double, 12, N> dout = J * din;
+    Vec3<T>* outs[4] = {&sums->drag_u, &sums->drag_cu, &sums->lift_n,
+                        &sums->lift_cn};
+    const Vec3<double>* vals[4] = {&sd.drag_u, &sd.drag_cu, &sd.lift_n,
+                                   &sd.lift_cn};
+    for (int k = 0; k < 4; ++k) {
+      for (int i = 0; i < 3; ++i) {
+        T x;
+        x.a = (*vals[k])[i];
+        x.v = dout.row(3 * k + i).transpose();
+        (*outs[k])[i] += x;
+      }
+    }
   } else {
     AccumulateElements(mesh, U, w, up, with_lift, sums);
   }

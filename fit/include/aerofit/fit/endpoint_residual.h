@@ -1,10 +1,13 @@
 // EndpointResidual: the endpoints of one flight (paper Tables 1-4).
 //
 // Measurement model: one simulation of the flight to its event gives
-// q = x_end, y_end, t_end, or y_at_plane (y where the flight crosses the
-// event's plane x = X; the flight is continued below the ground for this so
-// that the residual stays smooth when the ball would land short);
+// q = x_end, y_end, t_end at the event, or y_at_plane: y where the flight
+// crosses its event's plane x = X;
 //   residual_k = w_k (q_k(coef, launch) - value_k) / sigma_k.
+// A y_at_plane observation also says the flight reached the plane, so it
+// adds a second residual, the shortfall (X - x_ground)/sigma when the ball
+// lands first (0 when it reaches X), and then uses y at the ground: both
+// residuals are continuous where "reached" switches.
 // Parameter blocks: coefficients [cd, cl, cm], launch [11] (launch_parameters.h).
 #ifndef AEROFIT_FIT_ENDPOINT_RESIDUAL_H_
 #define AEROFIT_FIT_ENDPOINT_RESIDUAL_H_
@@ -33,7 +36,8 @@ class EndpointResidual {
         counter_(std::move(counter)) {
     options_ = scenario_->options;
     for (const EndpointObservation& e : endpoints_) {
-      if (e.quantity == "y_at_plane") options_.event.stop_at_ground = false;
+      num_residuals_ += e.quantity == "y_at_plane" ? 2 : 1;
+      if (e.quantity == "y_at_plane") options_.event.stop_at_ground = true;
     }
   }
 
@@ -43,6 +47,7 @@ class EndpointResidual {
     const FlightResult<T> r = SimulateWithBlocks<T>(
         *scenario_, magnus_law_, coef, launch, options_, {});
     if (r.end.kind == "time_limit") return false;
+    int out = 0;
     for (std::size_t k = 0; k < endpoints_.size(); ++k) {
       const EndpointObservation& e = endpoints_[k];
       T q;
@@ -54,12 +59,19 @@ class EndpointResidual {
         q = r.end.state.t;
       }
       const double w = weights_ ? weights_->weight[k] : 1.0;
-      residuals[k] = T(w / e.sigma) * (q - T(e.value));
+      residuals[out++] = T(w / e.sigma) * (q - T(e.value));
+      if (e.quantity == "y_at_plane") {
+        residuals[out++] =
+            r.end.reached ? T(0)
+                          : T(w / e.sigma) *
+                                (T(options_.event.plane_x) - r.end.state.p_W[0]);
+      }
     }
     return true;
   }
 
-  int num_residuals() const { return static_cast<int>(endpoints_.size()); }
+  // Residuals per observation k: 1, or 2 for y_at_plane.
+  int num_residuals() const { return num_residuals_; }
 
   static ceres::CostFunction* Create(const Scenario* scenario,
                                      MagnusLaw magnus_law,
@@ -80,6 +92,7 @@ class EndpointResidual {
   std::shared_ptr<ResidualWeights> weights_;
   std::shared_ptr<SimulationCounter> counter_;
   FlightOptions options_;
+  int num_residuals_ = 0;
 };
 
 }  // namespace aerofit

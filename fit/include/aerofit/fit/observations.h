@@ -53,9 +53,14 @@ struct FlightObservations {
   std::vector<std::string> free_launch;  // launch names fitted as nuisances
   std::map<std::string, GaussianPrior> priors;  // keyed by launch name
   std::string source;  // file and JSON path of the flight
+  // Residuals: 1 per endpoint (2 for y_at_plane, which adds its
+  // shortfall), 3 per point, 2 per pixel.
   int observation_count() const {
-    return static_cast<int>(endpoints.size() + 3 * points.size() +
-                            2 * pixels.size());
+    int n = static_cast<int>(3 * points.size() + 2 * pixels.size());
+    for (const EndpointObservation& e : endpoints) {
+      n += e.quantity == "y_at_plane" ? 2 : 1;
+    }
+    return n;
   }
 };
 

@@ -1,0 +1,116 @@
+// End to end: render a simulated flight through a side camera (2 s at
+// 27 fps, 1280x720, noise sigma 2 grey levels, motion blur of half the frame
+// interval), track it, and compare with the truth: centroid RMS error at most
+// 0.3 px, the object found in at least 98% of the frames where it is fully
+// visible, and never a detection off the object.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "aerofit/core/scenario.h"
+#include "aerofit/vision/camera_model.h"
+#include "aerofit/vision/ground_truth.h"
+#include "aerofit/vision/renderer.h"
+#include "aerofit/vision/tracker.h"
+#include "aerofit/vision/video_source.h"
+#include "test_util.h"
+
+namespace aerofit {
+namespace {
+
+using aerofit::testing::TempDir;
+
+struct ClipCase {
+  std::string name;
+  bool disc;
+  bool distractor;
+  std::string extension;
+};
+
+struct Score {
+  int visible = 0, detected_visible = 0, frames = 0;
+  double rms = 0.0, max_error = 0.0, z_rms = 0.0;
+};
+
+Score Compare(const Track& track, const GroundTruth& truth) {
+  Score s;
+  s.frames = static_cast<int>(truth.frames.size());
+  double sum2 = 0.0, z2 = 0.0;
+  int n = 0;
+  for (const TrackFrame& f : track.frames) {
+    const TruthFrame& t = truth.frames.at(f.frame);
+    s.visible += t.visible;
+    if (f.status != TrackStatus::kDetected) continue;
+    const double e = (f.uv - t.uv).norm();
+    s.max_error = std::max(s.max_error, e);
+    if (!t.visible) continue;
+    ++s.detected_visible;
+    sum2 += e * e;
+    z2 += e * e / (2 * f.sigma_px * f.sigma_px);
+    ++n;
+  }
+  s.rms = n ? std::sqrt(sum2 / n) : INFINITY;
+  s.z_rms = n ? std::sqrt(z2 / n) : INFINITY;
+  return s;
+}
+
+class RenderTrackTest : public ::testing::TestWithParam<ClipCase> {};
+
+TEST_P(RenderTrackTest, TracksTheRenderedFlightToAThirdOfAPixel) {
+  const ClipCase& c = GetParam();
+  TempDir dir;
+  const std::string scenario_file = dir.Write(
+      "scenario.json", c.disc ? aerofit::testing::DiscScenarioJson()
+                              : aerofit::testing::BallScenarioJson());
+  const std::string camera_file = dir.Write(
+      "camera.json", c.disc ? aerofit::testing::SideCameraJson(4.0, 1.8)
+                            : aerofit::testing::SideCameraJson(5.5, 2.9));
+  const Scenario scenario = LoadScenario(scenario_file);
+  const CameraModel camera = LoadCamera(camera_file);
+  RenderOptions ro;
+  ro.fps = 27;
+  ro.noise_sigma = 2.0;
+  ro.distractor = c.distractor;
+  ro.seed = c.distractor ? 5 : 3;
+  const ClipRenderer renderer(scenario, camera, ro);
+  EXPECT_NEAR(renderer.exposure(), 0.5 / 27, 1e-12);  // motion blur on
+  const std::string video = dir / ("clip." + c.extension);
+  const GroundTruth truth = RenderClip(renderer, video, video);
+  ASSERT_GE(truth.frames.size(), 50u) << "a flight of about 2 s";
+
+  auto source = VideoSource::Open(video);
+  EXPECT_NEAR(source->fps(), 27, 1e-6);
+  const Track track = TrackVideo(source.get(), TrackerOptions{});
+  ASSERT_EQ(track.frames.size(), truth.frames.size());
+  const Score s = Compare(track, truth);
+  std::cout << "[ " << c.name << " ] " << s.frames << " frames, visible " << s.visible
+            << ", detected " << s.detected_visible << " ("
+            << 100.0 * s.detected_visible / std::max(1, s.visible) << "%), centroid RMS "
+            << s.rms << " px, max " << s.max_error << " px, error/sigma RMS " << s.z_rms
+            << "\n";
+  ::testing::Test::RecordProperty("rms_px", std::to_string(s.rms));
+  ::testing::Test::RecordProperty("detection_rate",
+                                  std::to_string(double(s.detected_visible) / s.visible));
+  EXPECT_GE(s.visible, s.frames - 2) << "the camera frames the whole flight";
+  EXPECT_GE(s.detected_visible, 0.98 * s.visible);
+  EXPECT_LE(s.rms, 0.3);
+  // Passing in front of a person costs up to about a pixel (what is behind the
+  // rim is unknown; those frames carry sigma >= 0.5 px); a distractor taken for
+  // the object would be tens of pixels off.
+  EXPECT_LT(s.max_error, 2.0) << "a detection off the object (a distractor?)";
+  // The per-frame sigma is an honest scale of the error.
+  EXPECT_GT(s.z_rms, 0.3);
+  EXPECT_LT(s.z_rms, 3.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Clips, RenderTrackTest,
+    ::testing::Values(ClipCase{"disc", true, false, "avi"},
+                      ClipCase{"disc_distractors", true, true, "avi"},
+                      ClipCase{"ball", false, false, "avi"},
+                      ClipCase{"ball_distractors", false, true, "avi"}),
+    [](const ::testing::TestParamInfo<ClipCase>& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace aerofit
