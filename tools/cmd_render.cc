@@ -118,8 +118,8 @@ const bool registered = RegisterCommand(
        CLI::App* sub = app.add_subcommand(
            "render", "Render a simulated flight through a camera into a video, with its truth");
        sub->footer(
-           "Example:\n  aerofit render datasets/paper/F1.json --camera side_camera.json "
-           "--out F1.avi --truth F1_truth.json --distractor\n"
+           "Example:\n  aerofit render datasets/paper/F1.json --camera "
+           "vision/examples/side_camera.json --out F1.avi --truth F1_truth.json --distractor\n"
            "Codecs by extension: .avi MJPG (recommended), .mp4/.mov mp4v, .mkv FFV1 "
            "(lossless).\n"
            "The frame rate is the scenario's samples.rate_hz unless --fps is given (27 if "

@@ -80,7 +80,7 @@ int RunReproduce(const ReproduceOptions& o) {
   if (o.refit) refit = RefitPaper(paper);
 
   std::ostringstream table;
-  table << "case quantity  paper-sim  experiment      ours(paper coef)  "
+  table << "case quantity    paper-sim  experiment      ours(paper coef)  "
            "ours-paper  ours-exp  in-exp";
   if (refit) table << "  refit-pred  in-exp";
   table << "\n";
@@ -105,7 +105,7 @@ int RunReproduce(const ReproduceOptions& o) {
       const auto eo = c.experiment.find(k);
       const auto oo = ours.find(k);
       std::string line = c.id + "   " + k;
-      line.resize(14, ' ');
+      line.resize(16, ' ');
       char buf[256];
       std::snprintf(buf, sizeof buf, "%-10s %-15s %-17s ",
                     po != c.paper_simulation.end() ? Fmt(po->second).c_str() : "-",

@@ -30,7 +30,8 @@ struct TrackCommandOptions {
   std::string seed;
   std::string colour;
   std::string radius;
-  int max_missed = 8;
+  int max_missed = 6;
+  bool verbose = false;
 };
 
 void ParseRadius(const std::string& text, double* lo, double* hi) {
@@ -59,7 +60,13 @@ int RunTrack(const TrackCommandOptions& o) {
   TrackerOptions to;
   if (!o.seed.empty()) to.seed = ParseSeedRegion(o.seed);
   if (!o.colour.empty()) to.detector.colour = ColourModel::Parse(o.colour);
-  if (!o.radius.empty()) ParseRadius(o.radius, &to.detector.min_radius_px, &to.detector.max_radius_px);
+  if (!o.radius.empty()) {
+    double lo = 0, hi = 0;
+    ParseRadius(o.radius, &lo, &hi);
+    to.detector.min_radius_px = std::min(to.detector.min_radius_px, 0.5 * lo);
+    to.detector.max_radius_px = 1.5 * hi;
+    to.expected_radius_px = std::make_pair(lo, hi);
+  }
   if (o.max_missed < 0) throw InputError("--max-missed must be >= 0");
   to.max_missed = o.max_missed;
   VideoSourceOptions vo;
@@ -75,9 +82,22 @@ int RunTrack(const TrackCommandOptions& o) {
     }
   }
   Track track;
+  std::vector<TrackSummary> summaries;
   {
     ProgressBar bar("track");
-    track = TrackVideo(source.get(), to, [&](int d, int n) { bar.Update(d, n); });
+    track = TrackVideo(source.get(), to, [&](int d, int n) { bar.Update(d, n); },
+                       &summaries);
+  }
+  if (o.verbose) {
+    std::fprintf(stderr, "tracks (best first; * = the object's):\n");
+    for (const TrackSummary& s : summaries) {
+      std::fprintf(stderr,
+                   " %c #%-4d frames %4d-%-4d %4d detections  score %7.2f  quality %.2f  "
+                   "radius %5.1f px  path %6.1f px%s\n",
+                   s.chosen ? '*' : ' ', s.id, s.first_frame, s.last_frame, s.detections,
+                   s.score, s.mean_quality, s.mean_radius_px, s.extent_px,
+                   s.seeded ? "  (seeded)" : "");
+    }
   }
   track.video = o.video;
   track.camera = o.camera;
@@ -140,7 +160,8 @@ const bool registered = RegisterCommand(
        sub->add_option("--colour,--color", o->colour, "The object's colour (see below)");
        sub->add_option("--radius", o->radius, "MIN,MAX: the object's image radius in px");
        sub->add_option("--max-missed", o->max_missed,
-                       "Frames predicted before the track is given up (default 8)");
+                       "Frames predicted before the track is given up (default 6)");
+       sub->add_flag("--verbose", o->verbose, "List every track followed, the object's marked");
        return [o] { return RunTrack(*o); };
      }});
 

@@ -29,6 +29,12 @@ nlohmann::json LoadJsonFile(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path + ": not valid JSON (at byte " +
                      std::to_string(e.byte) + ")");
+  } catch (const nlohmann::json::exception& e) {
+    // A number too large for a double (1e999) is refused by the parser.
+    std::string what = e.what();
+    const auto at = what.find("parsing");
+    throw InputError(path + ": not valid JSON: number out of range" +
+                     (at == std::string::npos ? std::string() : " (" + what.substr(at) + ")"));
   }
 }
 

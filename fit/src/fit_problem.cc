@@ -357,9 +357,12 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
   options.max_num_iterations = settings.max_iterations;
-  options.function_tolerance = 1e-14;
-  options.gradient_tolerance = 1e-14;
-  options.parameter_tolerance = 1e-12;
+  // The paper's lift law makes a spinning disc's flight piecewise smooth with
+  // jumps of about 1e-6 m (docs/MODEL_NOTES.md): tighter tolerances only
+  // chase that noise.
+  options.function_tolerance = 1e-9;
+  options.gradient_tolerance = 1e-12;
+  options.parameter_tolerance = 1e-8;
   options.num_threads = 1;
   options.minimizer_progress_to_stdout = settings.verbose;
   ceres::Solver::Summary summary;

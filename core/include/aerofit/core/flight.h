@@ -269,7 +269,7 @@ FlightResult<T> SimulateFlight(const FlightModel<T>& model,
     }
     fy = stepper.f1();
     t = t1;
-    h = fixed ? options.integrator.fixed_step : h_next;
+    h = fixed ? options.integrator.fixed_step : std::max(h_next, io.min_step);
     if (last) {
       result.end.kind = "time_limit";
       result.end.reached = false;

@@ -1,0 +1,245 @@
+// The whole fit on data the simulator made (MODEL.md 10, last note):
+// noise-free observations of a flight with known coefficients and launch
+// must give back those coefficients and the free launch quantities, from a
+// start 30% off, to 1e-6 relative.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "aerofit/core/scenario.h"
+#include "aerofit/fit/fit_problem.h"
+#include "fit_test_util.h"
+
+namespace aerofit {
+namespace {
+
+using fittest::BallJson;
+using fittest::DiscJson;
+using fittest::FlightOf;
+using fittest::FrameTimes;
+using fittest::kDeg;
+using fittest::ObservationsOf;
+using fittest::ParameterOf;
+using fittest::PointsOf;
+using fittest::RelativeError;
+using fittest::ScenarioOf;
+
+constexpr double kRecovery = 1e-6;  // relative
+
+// The scenario a fit starts from: the truth with speed, pitch and heading 30%
+// off (the coefficients are put 30% off by FitSettings::start_factor).
+Scenario StartOf(const Scenario& truth) {
+  Scenario s = truth;
+  s.launch.speed *= 1.3;
+  s.launch.pitch *= 1.3;
+  s.launch.heading *= 1.3;
+  return s;
+}
+
+void ExpectRecovered(double estimate, double truth, double tolerance,
+                     const std::string& what) {
+  EXPECT_LE(RelativeError(estimate, truth), tolerance)
+      << what << ": estimate " << estimate << ", truth " << truth;
+  std::printf("[ recovery ] %-28s relative error %.2e\n", what.c_str(),
+              RelativeError(estimate, truth));
+}
+
+// (a) A spinning ball seen at 27 Hz for about 1 s: surface cd and cm, and the
+// launch speed, pitch and heading.
+void BallRecovery(const std::string& law, double cm) {
+  const Scenario truth = ScenarioOf(BallJson(law, cm));
+  FlightObservations f =
+      FlightOf("ball", StartOf(truth), {"speed", "pitch_deg", "heading_deg"});
+  f.points = PointsOf(truth, FrameTimes(27, 27.0), 0.005);
+  FitSettings settings;
+  settings.start_factor = 1.3;
+  const FitResult r = FitObservations({ObservationsOf({f})}, settings);
+  SCOPED_TRACE(FitSummary(r));
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.identifiable);
+  ASSERT_EQ(r.parameters.size(), 5u);
+  ASSERT_EQ(r.coefficients.count("surface"), 1u);
+  const auto& c = r.coefficients.at("surface");
+  ExpectRecovered(c[0], truth.coefficients.cd, kRecovery, law + " surface.cd");
+  ExpectRecovered(c[2], truth.coefficients.cm, kRecovery, law + " surface.cm");
+  EXPECT_EQ(c[1], truth.coefficients.cl);  // fixed: surfaces have no lift
+  ASSERT_EQ(r.fitted_scenarios.size(), 1u);
+  const LaunchConditions<double>& l = r.fitted_scenarios[0].launch;
+  ExpectRecovered(l.speed, truth.launch.speed, kRecovery, law + " speed");
+  ExpectRecovered(l.pitch, truth.launch.pitch, kRecovery, law + " pitch");
+  ExpectRecovered(l.heading, truth.launch.heading, kRecovery, law + " heading");
+  // Reported in degrees, the same value.
+  if (const FitParameter* p = ParameterOf(r, "ball.heading_deg")) {
+    EXPECT_NEAR(p->value, l.heading / kDeg, 1e-12);
+  }
+  // Fixed quantities stay at their start values.
+  EXPECT_EQ(l.height, truth.launch.height);
+  EXPECT_EQ(l.spin, truth.launch.spin);
+  EXPECT_LT(r.chi2, 1e-6);
+}
+
+TEST(SyntheticRecovery, SpinningBallPaperMagnusLaw) { BallRecovery("paper", 0.02); }
+
+TEST(SyntheticRecovery, SpinningBallLinearMagnusLaw) {
+  // The linear law's force is the paper's times r_M |w| / |V| (~0.1 here):
+  // cm 0.2 gives a Magnus force of the same size as the paper law's 0.02.
+  BallRecovery("linear", 0.2);
+}
+
+// (b) A spinning frisbee seen at 27 Hz: prism cd, cl, cm, launch speed and
+// pitch.
+TEST(SyntheticRecovery, SpinningDisc) {
+  const Scenario truth = ScenarioOf(DiscJson(108.0));
+  FlightObservations f = FlightOf("disc", StartOf(truth), {"speed", "pitch_deg"});
+  f.points = PointsOf(truth, FrameTimes(27, 27.0), 0.005);
+  FitSettings settings;
+  settings.start_factor = 1.3;
+  const FitResult r = FitObservations({ObservationsOf({f})}, settings);
+  SCOPED_TRACE(FitSummary(r));
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.identifiable);
+  ASSERT_EQ(r.parameters.size(), 5u);
+  const auto& c = r.coefficients.at("prism");
+  // The paper's lift law flips an element's lift where u_e x r_e turns
+  // horizontal; a spinning disc's cells cross that line all the time, so the
+  // flight is only piecewise smooth in the parameters, with position jumps of
+  // about 1e-6 m (docs: fit_problem.cc's tolerances). Those jumps are what a
+  // noise-free fit can resolve: TOLERANCE below is what is reached, not the
+  // 1e-6 of a smooth flight (see the printed figures).
+  const double tolerance = 1e-6;
+  ExpectRecovered(c[0], truth.coefficients.cd, tolerance, "disc prism.cd");
+  ExpectRecovered(c[1], truth.coefficients.cl, tolerance, "disc prism.cl");
+  ExpectRecovered(c[2], truth.coefficients.cm, tolerance, "disc prism.cm");
+  const LaunchConditions<double>& l = r.fitted_scenarios[0].launch;
+  ExpectRecovered(l.speed, truth.launch.speed, tolerance, "disc speed");
+  ExpectRecovered(l.pitch, truth.launch.pitch, tolerance, "disc pitch");
+}
+
+// (b') The same disc without spin: no Magnus force and no cell crossing the
+// lift flip at a high rate, so the flight is smooth and 1e-6 is reached.
+TEST(SyntheticRecovery, NonSpinningDiscCdCl) {
+  const Scenario truth = ScenarioOf(DiscJson(0.0));
+  FlightObservations f = FlightOf("disc", StartOf(truth), {"speed", "pitch_deg"});
+  f.points = PointsOf(truth, FrameTimes(27, 27.0), 0.005);
+  FitSettings settings;
+  settings.start_factor = 1.3;
+  settings.free = {"cd", "cl", "speed", "pitch_deg"};
+  const FitResult r = FitObservations({ObservationsOf({f})}, settings);
+  SCOPED_TRACE(FitSummary(r));
+  EXPECT_TRUE(r.converged) << r.termination;
+  ASSERT_EQ(r.parameters.size(), 4u);
+  const auto& c = r.coefficients.at("prism");
+  ExpectRecovered(c[0], truth.coefficients.cd, kRecovery, "still disc prism.cd");
+  ExpectRecovered(c[1], truth.coefficients.cl, kRecovery, "still disc prism.cl");
+  const LaunchConditions<double>& l = r.fitted_scenarios[0].launch;
+  ExpectRecovered(l.speed, truth.launch.speed, kRecovery, "still disc speed");
+  ExpectRecovered(l.pitch, truth.launch.pitch, kRecovery, "still disc pitch");
+}
+
+// (c) Endpoints only: x_end, y_end, t_end of three launches of one ball that
+// share its coefficients; cd and cm free, launches fixed.
+TEST(SyntheticRecovery, EndpointsOfThreeLaunches) {
+  const Scenario base = ScenarioOf(BallJson("paper", 0.02));
+  std::vector<FlightObservations> flights;
+  const double speeds[3] = {15.0, 20.0, 26.0};
+  const double pitches[3] = {25.0, 12.0, 6.0};
+  const double headings[3] = {-3.0, 4.0, 10.0};
+  for (int k = 0; k < 3; ++k) {
+    Scenario truth = base;
+    truth.launch.speed = speeds[k];
+    truth.launch.pitch = pitches[k] * kDeg;
+    truth.launch.heading = headings[k] * kDeg;
+    const FlightResult<double> end = RunScenario(truth);
+    ASSERT_EQ(end.end.kind, "ground");
+    FlightObservations f = FlightOf("launch" + std::to_string(k), truth, {});
+    f.endpoints = {{"x_end", end.end.state.p_W[0], 0.05},
+                   {"y_end", end.end.state.p_W[1], 0.05},
+                   {"t_end", end.end.state.t, 0.01}};
+    flights.push_back(f);
+  }
+  FitSettings settings;
+  settings.start_factor = 1.3;
+  settings.free = {"cd", "cm"};
+  const FitResult r = FitObservations({ObservationsOf(flights)}, settings);
+  SCOPED_TRACE(FitSummary(r));
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.identifiable);
+  EXPECT_EQ(r.observations, 9);
+  ASSERT_EQ(r.parameters.size(), 2u);
+  const auto& c = r.coefficients.at("surface");
+  ExpectRecovered(c[0], base.coefficients.cd, kRecovery, "endpoints surface.cd");
+  ExpectRecovered(c[2], base.coefficients.cm, kRecovery, "endpoints surface.cm");
+}
+
+// (c') The same endpoints with each launch speed free as well: 9 endpoints, 5
+// parameters, still determined.
+TEST(SyntheticRecovery, EndpointsOfThreeLaunchesWithFreeSpeeds) {
+  const Scenario base = ScenarioOf(BallJson("paper", 0.02));
+  std::vector<FlightObservations> flights;
+  const double speeds[3] = {15.0, 20.0, 26.0};
+  const double pitches[3] = {25.0, 12.0, 6.0};
+  const double headings[3] = {-3.0, 4.0, 10.0};
+  for (int k = 0; k < 3; ++k) {
+    Scenario truth = base;
+    truth.launch.speed = speeds[k];
+    truth.launch.pitch = pitches[k] * kDeg;
+    truth.launch.heading = headings[k] * kDeg;
+    const FlightResult<double> end = RunScenario(truth);
+    ASSERT_EQ(end.end.kind, "ground");
+    Scenario start = truth;
+    start.launch.speed *= 1.3;
+    FlightObservations f = FlightOf("launch" + std::to_string(k), start, {"speed"});
+    f.endpoints = {{"x_end", end.end.state.p_W[0], 0.05},
+                   {"y_end", end.end.state.p_W[1], 0.05},
+                   {"t_end", end.end.state.t, 0.01}};
+    flights.push_back(f);
+  }
+  FitSettings settings;
+  settings.start_factor = 1.3;
+  const FitResult r = FitObservations({ObservationsOf(flights)}, settings);
+  SCOPED_TRACE(FitSummary(r));
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.identifiable);
+  ASSERT_EQ(r.parameters.size(), 5u);
+  const auto& c = r.coefficients.at("surface");
+  ExpectRecovered(c[0], base.coefficients.cd, kRecovery, "endpoints+speed surface.cd");
+  ExpectRecovered(c[2], base.coefficients.cm, kRecovery, "endpoints+speed surface.cm");
+  for (int k = 0; k < 3; ++k) {
+    ExpectRecovered(r.fitted_scenarios[k].launch.speed, speeds[k], kRecovery,
+                    "endpoints+speed speed " + std::to_string(k));
+  }
+}
+
+// (d) The video's time offset t0 free: the points are measured on a clock
+// whose zero is 0.137 s before the launch. The fit starts from t0 = 0 (the
+// launch block of a scenario has no t0 of its own).
+TEST(SyntheticRecovery, TimeOffset) {
+  const Scenario truth = ScenarioOf(BallJson("paper", 0.02));
+  const double t0 = 0.137;
+  Scenario start = truth;
+  start.launch.speed *= 1.3;
+  FlightObservations f = FlightOf("ball", start, {"speed", "t0"});
+  f.points = PointsOf(truth, FrameTimes(27, 27.0, t0), 0.005, t0);
+  FitSettings settings;
+  settings.start_factor = 1.3;
+  settings.free = {"cd", "cm"};
+  const FitResult r = FitObservations({ObservationsOf({f})}, settings);
+  SCOPED_TRACE(FitSummary(r));
+  EXPECT_TRUE(r.converged) << r.termination;
+  EXPECT_TRUE(r.identifiable);
+  ASSERT_EQ(r.parameters.size(), 4u);
+  const auto& c = r.coefficients.at("surface");
+  ExpectRecovered(c[0], truth.coefficients.cd, kRecovery, "t0 surface.cd");
+  ExpectRecovered(c[2], truth.coefficients.cm, kRecovery, "t0 surface.cm");
+  ExpectRecovered(r.fitted_scenarios[0].launch.speed, truth.launch.speed,
+                  kRecovery, "t0 speed");
+  const FitParameter* p = ParameterOf(r, "ball.t0");
+  ASSERT_NE(p, nullptr);
+  ExpectRecovered(p->value, t0, kRecovery, "t0");
+  EXPECT_GT(p->sigma, 0.0);
+}
+
+}  // namespace
+}  // namespace aerofit

@@ -1,0 +1,157 @@
+// aerofit calibrate IMAGES_OR_VIDEO --board 9x6 --square 0.025 [--out camera.json]
+// aerofit calibrate --points points.json --intrinsics camera.json [--out camera.json]
+// aerofit calibrate --plane points.json (--size WxH | --intrinsics camera.json)
+//     [--focal F | --distance D] [--plane-y Y] [--out camera.json]
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "aerofit/core/atomic_file.h"
+#include "aerofit/core/error.h"
+#include "aerofit/vision/calibration.h"
+#include "aerofit/vision/camera_model.h"
+#include "aerofit/vision/progress_bar.h"
+#include "aerofit/vision/video_source.h"
+#include "command.h"
+
+namespace aerofit::cli {
+namespace {
+
+struct CalibrateOptions {
+  std::string input;
+  std::string board = "9x6";
+  double square = 0.0;
+  std::string out = "-";
+  std::string points;
+  std::string plane;
+  std::string intrinsics;
+  std::string size;
+  std::string name;
+  double focal = 0.0, distance = 0.0, plane_y = 0.0;
+  double fps = 0.0;
+  int max_views = 40;
+  double max_rms = 2.0;
+};
+
+void ParseSize(const std::string& text, int* w, int* h) {
+  std::stringstream in(text);
+  char x = 0;
+  std::string rest;
+  if (!(in >> *w) || !(in >> x) || (x != 'x' && x != 'X') || !(in >> *h) || (in >> rest) ||
+      *w < 16 || *h < 16) {
+    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720");
+  }
+}
+
+nlohmann::json Output(const CameraModel& cam, const std::string& method,
+                      const CalibrationResult& r) {
+  nlohmann::json j = CameraJson(cam);
+  j["_calibration"] = {{"method", method},
+                       {"rms_px", r.rms_px},
+                       {"views_used", r.views_used},
+                       {"views_tried", r.views_tried}};
+  return j;
+}
+
+int RunCalibrate(const CalibrateOptions& o) {
+  const int modes = !o.input.empty() + !o.points.empty() + !o.plane.empty();
+  if (modes != 1) {
+    throw InputError("give one of: IMAGES_OR_VIDEO (chessboard), --points FILE (pose), "
+                     "--plane FILE (flight plane)");
+  }
+  CalibrationResult r;
+  std::string method;
+  if (!o.input.empty()) {
+    if (!(o.square > 0)) throw InputError("--square: give the chessboard square size in metres");
+    ChessboardOptions co;
+    co.inner_corners = ParseBoardSize(o.board);
+    co.square_m = o.square;
+    co.max_views = o.max_views;
+    co.max_rms_px = o.max_rms;
+    VideoSourceOptions vo;
+    // Image sets need no frame rate; any positive one will do.
+    vo.fps = o.fps > 0 ? o.fps : 0.0;
+    std::unique_ptr<VideoSource> source;
+    try {
+      source = VideoSource::Open(o.input, vo);
+    } catch (const InputError&) {
+      if (vo.fps > 0) throw;
+      vo.fps = 1.0;  // an image directory or pattern: times do not matter
+      source = VideoSource::Open(o.input, vo);
+    }
+    ProgressBar bar("calibrate");
+    r = CalibrateFromChessboard(source.get(), co, [&](int d, int n) { bar.Update(d, n); });
+    bar.Finish();
+    method = "chessboard " + o.board;
+    std::fprintf(stderr,
+                 "%s: chessboard %s found in %d of %d views; reprojection RMS %.3f px; "
+                 "fx %.2f fy %.2f cx %.2f cy %.2f; k1 %.4f k2 %.4f p1 %.5f p2 %.5f k3 %.4f "
+                 "(pose not set: R = I, t = 0; pose it with --points)\n",
+                 o.input.c_str(), o.board.c_str(), r.views_used, r.views_tried, r.rms_px,
+                 r.camera.K(0, 0), r.camera.K(1, 1), r.camera.K(0, 2), r.camera.K(1, 2),
+                 r.camera.dist[0], r.camera.dist[1], r.camera.dist[2], r.camera.dist[3],
+                 r.camera.dist[4]);
+  } else if (!o.points.empty()) {
+    if (o.intrinsics.empty()) throw InputError("--points needs --intrinsics camera.json");
+    const CameraModel intr = LoadCamera(o.intrinsics);
+    r = EstimatePose(intr, LoadPosePoints(o.points));
+    method = "pose from points";
+    std::fprintf(stderr, "%s: pose from %zu points; reprojection RMS %.3f px\n",
+                 o.points.c_str(), r.view_rms_px.size(), r.rms_px);
+  } else {
+    FlightPlaneOptions fo;
+    fo.plane_y = o.plane_y;
+    if (!o.intrinsics.empty()) fo.intrinsics = LoadCamera(o.intrinsics);
+    if (!o.size.empty()) ParseSize(o.size, &fo.width, &fo.height);
+    if (o.focal > 0) fo.focal_px = o.focal;
+    if (o.distance > 0) fo.distance_m = o.distance;
+    r = FlightPlaneCamera(LoadPosePoints(o.plane), fo);
+    method = "flight plane";
+    std::fprintf(stderr,
+                 "%s: flight-plane camera from %zu points; focal %.1f px; reprojection RMS "
+                 "%.3f px\n",
+                 o.plane.c_str(), r.view_rms_px.size(), r.camera.K(0, 0), r.rms_px);
+  }
+  if (!o.name.empty()) r.camera.name = o.name;
+  WriteFileAtomically(o.out, Output(r.camera, method, r).dump(2) + "\n");
+  return 0;
+}
+
+const bool registered = RegisterCommand(
+    {"calibrate", 70, [](CLI::App& app) -> std::function<int()> {
+       auto o = std::make_shared<CalibrateOptions>();
+       CLI::App* sub = app.add_subcommand(
+           "calibrate", "Calibrate a camera: chessboard intrinsics, pose from points, or a "
+                        "flight-plane model");
+       sub->footer(
+           "Examples:\n"
+           "  aerofit calibrate board_images/ --board 9x6 --square 0.025 --out intrinsics.json\n"
+           "  aerofit calibrate --points pose_points.json --intrinsics intrinsics.json --out "
+           "camera.json\n"
+           "  aerofit calibrate --plane plane_points.json --size 1280x720 --out camera.json\n"
+           "IMAGES_OR_VIDEO: a directory of images, a pattern (img_%02d.png) or a video.\n"
+           "Points files (aerofit.pose_points/1): {\"format\": \"aerofit.pose_points/1\", "
+           "\"points\": [{\"world\": [x, y, z], \"pixel\": [u, v]}, ...]}; for --plane every "
+           "point has y = --plane-y.");
+       sub->add_option("images", o->input, "Chessboard images (directory or pattern) or video");
+       sub->add_option("--board", o->board, "Inner corners per row x per column (default 9x6)");
+       sub->add_option("--square", o->square, "Chessboard square size [m]");
+       sub->add_option("--out", o->out, "Camera JSON (aerofit.camera/1; - for stdout)");
+       sub->add_option("--points", o->points, "World points with pixels: the pose");
+       sub->add_option("--plane", o->plane, "Points of the flight plane with pixels");
+       sub->add_option("--intrinsics", o->intrinsics, "Camera file giving K and dist");
+       sub->add_option("--size", o->size, "Image size WxH (flight plane without intrinsics)");
+       sub->add_option("--focal", o->focal, "Focal length [px] (flight plane)");
+       sub->add_option("--distance", o->distance,
+                       "Camera distance to the flight plane [m] (square-on views)");
+       sub->add_option("--plane-y", o->plane_y, "The flight plane y = Y [m] (default 0)");
+       sub->add_option("--name", o->name, "Camera name in the output");
+       sub->add_option("--fps", o->fps, "Frame rate of an image sequence (not needed)");
+       sub->add_option("--max-views", o->max_views, "Views used at most (default 40)");
+       sub->add_option("--max-rms", o->max_rms,
+                       "Reprojection RMS [px] above which calibration failed (default 2)");
+       return [o] { return RunCalibrate(*o); };
+     }});
+
+}  // namespace
+}  // namespace aerofit::cli

@@ -1,0 +1,370 @@
+#include "aerofit/vision/blob_detector.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+namespace aerofit {
+
+int AutoDetectionScale(int width) { return width >= 1800 ? 3 : (width >= 1280 ? 2 : 1); }
+
+double BlobCandidate::Quality() const {
+  const double q_fill = std::clamp((fill - 0.45) / 0.4, 0.05, 1.0);
+  const double elongation = minor_px > 0 ? major_px / minor_px : 100.0;
+  const double q_elong = elongation <= 6.0 ? 1.0 : std::exp(-(elongation - 6.0) / 3.0);
+  return std::max(1e-3, q_fill * q_elong * colour_score);
+}
+
+BlobDetector::BlobDetector(const BlobDetectorOptions& options,
+                           const cv::Mat& background_bgr)
+    : options_(options),
+      background_(background_bgr,
+                  options.scale > 0 ? options.scale : AutoDetectionScale(background_bgr.cols),
+                  options.background_rate) {
+  if (options_.max_radius_px <= 0) {
+    options_.max_radius_px = 0.12 * std::min(background_bgr.cols, background_bgr.rows);
+  }
+}
+
+std::vector<BlobCandidate> BlobDetector::Detect(const cv::Mat& frame) {
+  CV_Assert(frame.type() == CV_8UC3 && frame.size() == background_.full().size());
+  const int s = background_.scale();
+  if (!noise_known_) {
+    background_.EstimateNoise(frame);
+    const double sigma = background_.noise_sigma();
+    threshold_ = std::max(options_.min_threshold, 6.0 * sigma / s);
+    full_threshold_ = std::max(0.6 * options_.min_threshold, 4.0 * sigma);
+    noise_known_ = true;
+  }
+  Downsample(frame, s, &small_);
+  cv::absdiff(small_, background_.small(), diff_);
+  cv::cvtColor(diff_, gray_diff_, cv::COLOR_BGR2GRAY);
+  cv::threshold(gray_diff_, mask_, threshold_, 255, cv::THRESH_BINARY);
+  cv::dilate(mask_, mask_, cv::Mat());
+  // Grana's algorithm: three times faster here than the default one.
+  const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8,
+                                                 CV_32S, cv::CCL_GRANA);
+  // The largest components that could be an object, largest first.
+  std::vector<int> order;
+  const double max_extent = 2.5 * options_.max_radius_px / s;
+  for (int i = 1; i < n; ++i) {
+    const int w = stats_.at<int>(i, cv::CC_STAT_WIDTH);
+    const int h = stats_.at<int>(i, cv::CC_STAT_HEIGHT);
+    if (w > max_extent || h > max_extent) continue;
+    order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return stats_.at<int>(a, cv::CC_STAT_AREA) > stats_.at<int>(b, cv::CC_STAT_AREA);
+  });
+  if (static_cast<int>(order.size()) > options_.max_candidates) {
+    order.resize(options_.max_candidates);
+  }
+  std::vector<BlobCandidate> out;
+  out.reserve(order.size());
+  for (int i : order) {
+    const cv::Rect box(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
+                       stats_.at<int>(i, cv::CC_STAT_WIDTH),
+                       stats_.at<int>(i, cv::CC_STAT_HEIGHT));
+    BlobCandidate c;
+    if (Refine(frame, labels_, i, box, &c)) out.push_back(c);
+  }
+  background_.Update(frame, small_, mask_);
+  return out;
+}
+
+bool BlobDetector::DetectNear(const cv::Mat& frame, const Eigen::Vector2d& uv,
+                              double radius_px, const cv::Vec3f& bgr, BlobCandidate* out) const {
+  const double norm_c = std::sqrt(bgr.dot(bgr));
+  if (!(norm_c > 20.0) || !(radius_px > 0)) return false;
+  const cv::Vec3f chroma = bgr * static_cast<float>(1.0 / norm_c);
+  const int reach = static_cast<int>(std::ceil(2.0 * radius_px + 6.0));
+  const cv::Rect box = cv::Rect(static_cast<int>(std::floor(uv.x())) - reach,
+                                static_cast<int>(std::floor(uv.y())) - reach, 2 * reach + 1,
+                                2 * reach + 1) &
+                       cv::Rect(0, 0, frame.cols, frame.rows);
+  if (box.area() == 0) return false;
+  const cv::Mat I = frame(box), B = background_.full()(box);
+  const double cos_max = std::cos(10.0 * std::numbers::pi / 180.0);
+  const double cos_rim = std::cos(15.0 * std::numbers::pi / 180.0);
+  const double min_perp = std::max(8.0 * background_.noise_sigma(), 20.0);
+  // A pixel is the object's when it is at least half covered: by the
+  // colour-line coverage where the object is over the background, or by
+  // chroma and brightness where it is over something else.
+  cv::Mat mask(box.size(), CV_8U, cv::Scalar(0));
+  for (int y = 0; y < box.height; ++y) {
+    const cv::Vec3b* ip = I.ptr<cv::Vec3b>(y);
+    const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
+    uchar* m = mask.ptr<uchar>(y);
+    for (int x = 0; x < box.width; ++x) {
+      const cv::Vec3f i(ip[x][0], ip[x][1], ip[x][2]);
+      const cv::Vec3f Bf(bp[x][0], bp[x][1], bp[x][2]);
+      const cv::Vec3f d = i - Bf;
+      if (d.dot(d) < full_threshold_ * full_threshold_) continue;
+      const double n = std::sqrt(i.dot(i));
+      const bool looks_like = n >= 0.5 * norm_c && n <= 1.6 * norm_c && i.dot(chroma) >= cos_max * n;
+      const cv::Vec3f Bperp = Bf - chroma * chroma.dot(Bf);
+      const double b2 = Bperp.dot(Bperp);
+      bool half_covered = false;
+      if (b2 >= min_perp * min_perp) {
+        const double alpha = -d.dot(Bperp) / b2;
+        if (alpha >= 0.5 && alpha <= 1.3) {
+          // What the object adds, alpha s C, must lie along its colour.
+          const cv::Vec3f v = i - Bf * static_cast<float>(1.0 - std::min(alpha, 1.0));
+          const double nv = std::sqrt(v.dot(v));
+          half_covered = nv >= 0.3 * alpha * norm_c && v.dot(chroma) >= cos_rim * nv;
+        }
+      }
+      if (looks_like || half_covered) m[x] = 255;
+    }
+  }
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+  int best = -1;
+  double best_d = 1e300;
+  for (int i = 1; i < n; ++i) {
+    const double d = std::hypot(centroids.at<double>(i, 0) + box.x - uv.x(),
+                                centroids.at<double>(i, 1) + box.y - uv.y());
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  if (best < 0) return false;
+  const double A = stats.at<int>(best, cv::CC_STAT_AREA);
+  const double expected = std::numbers::pi * radius_px * radius_px;
+  if (A < 0.4 * expected || A > 2.5 * expected || best_d > radius_px + 3.0) return false;
+  double Sx = 0, Sy = 0, Sxx = 0, Syy = 0, Sxy = 0;
+  for (int y = 0; y < box.height; ++y) {
+    const int* lab = labels.ptr<int>(y);
+    for (int x = 0; x < box.width; ++x) {
+      if (lab[x] != best) continue;
+      const double px = box.x + x, py = box.y + y;
+      Sx += px;
+      Sy += py;
+      Sxx += px * px;
+      Syy += py * py;
+      Sxy += px * py;
+    }
+  }
+  BlobCandidate& c = *out;
+  c = BlobCandidate();
+  c.uv = Eigen::Vector2d(Sx / A, Sy / A);
+  c.area_px = A;
+  c.radius_px = std::sqrt(A / std::numbers::pi);
+  Eigen::Matrix2d cov;
+  cov(0, 0) = std::max(Sxx / A - c.uv.x() * c.uv.x(), 1.0 / 12.0);
+  cov(1, 1) = std::max(Syy / A - c.uv.y() * c.uv.y(), 1.0 / 12.0);
+  cov(0, 1) = cov(1, 0) = Sxy / A - c.uv.x() * c.uv.y();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d l = eig.eigenvalues().cwiseMax(1.0 / 12.0);
+  c.major_px = 2.0 * std::sqrt(l[1]);
+  c.minor_px = 2.0 * std::sqrt(l[0]);
+  c.fill = A / (std::numbers::pi * c.major_px * c.minor_px);
+  // What covers the object's rim is unknown: a coarse measurement.
+  c.sigma_px = std::max(0.5, 0.05 * c.radius_px);
+  c.colour = bgr;
+  c.colour_score = options_.colour ? options_.colour->Score(bgr) : 1.0;
+  c.box = cv::Rect(static_cast<int>(c.uv.x() - c.major_px), static_cast<int>(c.uv.y() - c.major_px),
+                   static_cast<int>(2 * c.major_px) + 1, static_cast<int>(2 * c.major_px) + 1);
+  c.touches_border = false;
+  return true;
+}
+
+bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label,
+                          const cv::Rect& small_box, BlobCandidate* out) const {
+  const int s = background_.scale();
+  const int margin = 2 + s;
+  const cv::Rect image(0, 0, frame.cols, frame.rows);
+  const cv::Rect box =
+      cv::Rect(small_box.x * s - margin, small_box.y * s - margin,
+               small_box.width * s + 2 * margin, small_box.height * s + 2 * margin) &
+      image;
+  if (box.area() == 0) return false;
+  // The region: this component's pixels (at full resolution), grown by 2 px
+  // but not into other components.
+  cv::Mat region(box.size(), CV_8U), others(box.size(), CV_8U);
+  for (int y = 0; y < box.height; ++y) {
+    const int ys = std::min((box.y + y) / s, labels.rows - 1);
+    const int* lab = labels.ptr<int>(ys);
+    uchar* r = region.ptr<uchar>(y);
+    uchar* o = others.ptr<uchar>(y);
+    for (int x = 0; x < box.width; ++x) {
+      const int l = lab[std::min((box.x + x) / s, labels.cols - 1)];
+      r[x] = l == label ? 255 : 0;
+      o[x] = (l != 0 && l != label) ? 255 : 0;
+    }
+  }
+  cv::dilate(region, region, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
+  region.setTo(0, others);
+
+  const cv::Mat I = frame(box), B = background_.full()(box);
+  cv::Mat D(box.size(), CV_32FC3), d(box.size(), CV_32F);
+  std::vector<float> strong;
+  strong.reserve(box.area());
+  for (int y = 0; y < box.height; ++y) {
+    const cv::Vec3b* ip = I.ptr<cv::Vec3b>(y);
+    const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
+    const uchar* r = region.ptr<uchar>(y);
+    cv::Vec3f* Dp = D.ptr<cv::Vec3f>(y);
+    float* dp = d.ptr<float>(y);
+    for (int x = 0; x < box.width; ++x) {
+      const cv::Vec3f v(static_cast<float>(ip[x][0]) - bp[x][0],
+                        static_cast<float>(ip[x][1]) - bp[x][1],
+                        static_cast<float>(ip[x][2]) - bp[x][2]);
+      Dp[x] = v;
+      dp[x] = std::sqrt(v.dot(v));
+      if (r[x] && dp[x] > full_threshold_) strong.push_back(dp[x]);
+    }
+  }
+  if (strong.size() < 3) return false;
+  const std::size_t k90 = strong.size() * 9 / 10;
+  std::nth_element(strong.begin(), strong.begin() + k90, strong.end());
+  const float core_level = std::max(0.8f * strong[k90], static_cast<float>(full_threshold_));
+
+  // Core pixels (alpha = 1) and, for every other pixel, the nearest core
+  // pixel's colour: the object colour O behind it.
+  cv::Mat not_core(box.size(), CV_8U);
+  int n_core = 0;
+  for (int y = 0; y < box.height; ++y) {
+    const uchar* r = region.ptr<uchar>(y);
+    const float* dp = d.ptr<float>(y);
+    uchar* nc = not_core.ptr<uchar>(y);
+    for (int x = 0; x < box.width; ++x) {
+      const bool core = r[x] && dp[x] >= core_level;
+      nc[x] = core ? 0 : 1;
+      n_core += core;
+    }
+  }
+  if (n_core == 0) return false;
+  cv::Mat dist, nearest;
+  cv::distanceTransform(not_core, dist, nearest, cv::DIST_L2, cv::DIST_MASK_5,
+                        cv::DIST_LABEL_PIXEL);
+  double max_label = 0;
+  cv::minMaxLoc(nearest, nullptr, &max_label);
+  std::vector<cv::Vec3f> core_colour(static_cast<std::size_t>(max_label) + 1,
+                                     cv::Vec3f(0, 0, 0));
+  cv::Vec3f colour_sum(0, 0, 0);
+  std::vector<float> core_contrast;
+  core_contrast.reserve(n_core);
+  for (int y = 0; y < box.height; ++y) {
+    const uchar* nc = not_core.ptr<uchar>(y);
+    const int* lab = nearest.ptr<int>(y);
+    const cv::Vec3b* ip = I.ptr<cv::Vec3b>(y);
+    const float* dp = d.ptr<float>(y);
+    for (int x = 0; x < box.width; ++x) {
+      if (nc[x]) continue;
+      const cv::Vec3f c(ip[x][0], ip[x][1], ip[x][2]);
+      core_colour[lab[x]] = c;
+      colour_sum += c;
+      core_contrast.push_back(dp[x]);
+    }
+  }
+
+  const double sigma = std::max(background_.noise_sigma(), 0.5);
+  // The object's chroma: the unit direction of its core colour. Usable when
+  // the object is not black (and the background differs from it in chroma,
+  // checked per pixel).
+  const double core_norm = std::sqrt(colour_sum.dot(colour_sum)) / n_core;
+  const bool use_chroma = core_norm > 20.0;
+  const cv::Vec3f chroma =
+      use_chroma ? colour_sum * static_cast<float>(1.0 / (core_norm * n_core)) : cv::Vec3f(0, 0, 0);
+  const double min_perp = std::max(8.0 * sigma, 20.0);
+  const double min_perp2 = min_perp * min_perp;
+  const double t = full_threshold_;
+  double A = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0, Syy = 0;
+  // Noise of the centroid: sum over fractional pixels of var(alpha) x^2,
+  // accumulated as moments about the origin and centred afterwards.
+  double N0 = 0, Nx = 0, Ny = 0, Nxx = 0, Nyy = 0;
+  for (int y = 0; y < box.height; ++y) {
+    const uchar* r = region.ptr<uchar>(y);
+    const uchar* nc = not_core.ptr<uchar>(y);
+    const int* lab = nearest.ptr<int>(y);
+    const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
+    const cv::Vec3f* Dp = D.ptr<cv::Vec3f>(y);
+    const float* dp = d.ptr<float>(y);
+    const double py = box.y + y;
+    for (int x = 0; x < box.width; ++x) {
+      if (!r[x]) continue;
+      double alpha = 1.0;
+      double var = 0.0;
+      // Colour-line estimate: the object adds light along its colour C, so
+      // only the loss of background changes the part of the pixel
+      // perpendicular to C: alpha = -D . B_perp / |B_perp|^2, whatever the
+      // object's shading.
+      const cv::Vec3f Bf(bp[x][0], bp[x][1], bp[x][2]);
+      const cv::Vec3f Bperp = Bf - chroma * chroma.dot(Bf);
+      const double bperp2 = Bperp.dot(Bperp);
+      if (use_chroma && bperp2 >= min_perp2) {
+        alpha = std::clamp(-static_cast<double>(Dp[x].dot(Bperp)) / bperp2, 0.0, 1.0);
+        var = sigma * sigma / bperp2;
+      } else if (nc[x]) {
+        // Object and background of one chroma: the two-colour model with the
+        // nearest core pixel's colour as the object's.
+        const cv::Vec3f& O = core_colour[lab[x]];
+        const cv::Vec3f OB(O[0] - bp[x][0], O[1] - bp[x][1], O[2] - bp[x][2]);
+        const double n2 = OB.dot(OB);
+        if (n2 < 9.0 * t * t) {
+          alpha = dp[x] > t ? 1.0 : 0.0;
+        } else {
+          alpha = std::clamp(static_cast<double>(Dp[x].dot(OB)) / n2, 0.0, 1.0);
+          var = sigma * sigma / n2;
+        }
+      }
+      if (var > 0) {
+        const double px = box.x + x;
+        N0 += var;
+        Nx += var * px;
+        Ny += var * py;
+        Nxx += var * px * px;
+        Nyy += var * py * py;
+      }
+      if (alpha <= 0) continue;
+      const double px = box.x + x;
+      A += alpha;
+      Sx += alpha * px;
+      Sy += alpha * py;
+      Sxx += alpha * px * px;
+      Sxy += alpha * px * py;
+      Syy += alpha * py * py;
+    }
+  }
+  if (A <= 0) return false;
+  const double cx = Sx / A, cy = Sy / A;
+  const double radius = std::sqrt(A / std::numbers::pi);
+  if (radius < options_.min_radius_px) return false;
+  Eigen::Matrix2d cov;
+  cov(0, 0) = std::max(Sxx / A - cx * cx, 1.0 / 12.0);
+  cov(1, 1) = std::max(Syy / A - cy * cy, 1.0 / 12.0);
+  cov(0, 1) = cov(1, 0) = Sxy / A - cx * cy;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d l = eig.eigenvalues().cwiseMax(1.0 / 12.0);
+  const Eigen::Vector2d axis = eig.eigenvectors().col(1);
+
+  BlobCandidate& c = *out;
+  c.uv = Eigen::Vector2d(cx, cy);
+  c.area_px = A;
+  c.radius_px = radius;
+  c.major_px = 2.0 * std::sqrt(l[1]);
+  c.minor_px = 2.0 * std::sqrt(l[0]);
+  c.angle = std::atan2(axis.y(), axis.x());
+  c.fill = A / (std::numbers::pi * c.major_px * c.minor_px);
+  const double var_u = (Nxx - 2 * cx * Nx + cx * cx * N0) / (A * A);
+  const double var_v = (Nyy - 2 * cy * Ny + cy * cy * N0) / (A * A);
+  c.sigma_px = std::sqrt(std::max({var_u, var_v, 0.0}) +
+                         options_.sigma_floor_px * options_.sigma_floor_px);
+  c.colour = colour_sum * (1.0f / static_cast<float>(n_core));
+  std::nth_element(core_contrast.begin(), core_contrast.begin() + core_contrast.size() / 2,
+                   core_contrast.end());
+  c.contrast = core_contrast[core_contrast.size() / 2];
+  c.colour_score = options_.colour ? options_.colour->Score(c.colour) : 1.0;
+  c.box = box;
+  c.touches_border = box.x <= 0 || box.y <= 0 || box.x + box.width >= frame.cols ||
+                     box.y + box.height >= frame.rows;
+  // A box clipped by the image edge by less than the margin still reaches it.
+  return true;
+}
+
+}  // namespace aerofit
