@@ -1,5 +1,7 @@
 add_library(aerofit_fit
   src/fit_problem.cc
+  src/invariance.cc
+  src/statistics.cc
   src/launch_parameters.cc
   src/observations.cc
 )

@@ -94,6 +94,16 @@ inline std::vector<double> FrameTimes(int n, double rate_hz,
   return t;
 }
 
+inline EndpointObservation Endpoint(const std::string& quantity, double value,
+                                    double sigma) {
+  EndpointObservation e;
+  e.quantity = quantity;
+  e.value = value;
+  e.sigma = sigma;
+  e.key = "endpoints." + quantity;
+  return e;
+}
+
 inline FlightObservations FlightOf(const std::string& name,
                                    const Scenario& start,
                                    std::vector<std::string> free_launch) {

@@ -17,6 +17,7 @@ namespace {
 
 using fittest::BallJson;
 using fittest::DiscJson;
+using fittest::Endpoint;
 using fittest::FlightOf;
 using fittest::FrameTimes;
 using fittest::kDeg;
@@ -154,9 +155,9 @@ TEST(SyntheticRecovery, EndpointsOfThreeLaunches) {
     const FlightResult<double> end = RunScenario(truth);
     ASSERT_EQ(end.end.kind, "ground");
     FlightObservations f = FlightOf("launch" + std::to_string(k), truth, {});
-    f.endpoints = {{"x_end", end.end.state.p_W[0], 0.05},
-                   {"y_end", end.end.state.p_W[1], 0.05},
-                   {"t_end", end.end.state.t, 0.01}};
+    f.endpoints = {Endpoint("x_end", end.end.state.p_W[0], 0.05),
+                   Endpoint("y_end", end.end.state.p_W[1], 0.05),
+                   Endpoint("t_end", end.end.state.t, 0.01)};
     flights.push_back(f);
   }
   FitSettings settings;
@@ -191,9 +192,9 @@ TEST(SyntheticRecovery, EndpointsOfThreeLaunchesWithFreeSpeeds) {
     Scenario start = truth;
     start.launch.speed *= 1.3;
     FlightObservations f = FlightOf("launch" + std::to_string(k), start, {"speed"});
-    f.endpoints = {{"x_end", end.end.state.p_W[0], 0.05},
-                   {"y_end", end.end.state.p_W[1], 0.05},
-                   {"t_end", end.end.state.t, 0.01}};
+    f.endpoints = {Endpoint("x_end", end.end.state.p_W[0], 0.05),
+                   Endpoint("y_end", end.end.state.p_W[1], 0.05),
+                   Endpoint("t_end", end.end.state.t, 0.01)};
     flights.push_back(f);
   }
   FitSettings settings;

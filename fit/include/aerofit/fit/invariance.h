@@ -1,0 +1,59 @@
+// Cross-object invariance of elemental coefficients: is one set of surface
+// (or prism) coefficients enough for every object, within the data's
+// uncertainty? Each object is fitted on its own and all are fitted together
+// with shared family coefficients, then equality is tested two ways:
+//   Wald:  W = sum_k (theta_k - theta_bar)^T C_k^-1 (theta_k - theta_bar),
+//          theta_bar the inverse-covariance-weighted mean of the objects'
+//          estimates, over the objects whose coefficients are identifiable;
+//   likelihood ratio: LR = chi2_shared - sum_k chi2_k (Gaussian errors with
+//          known sigmas), with dof = free parameters separately - shared;
+// both chi-square under equality.
+#ifndef AEROFIT_FIT_INVARIANCE_H_
+#define AEROFIT_FIT_INVARIANCE_H_
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "aerofit/fit/fit_problem.h"
+
+namespace aerofit {
+
+struct ObjectEstimate {
+  std::string object, family;
+  std::vector<std::string> names;          // free coefficient names (cd, cm)
+  std::vector<double> values, sigmas;
+  Eigen::MatrixXd covariance;
+  bool identifiable = true;
+  double chi2 = 0.0;
+  int observations = 0;
+  std::vector<std::string> notes;
+};
+
+struct EqualityTest {
+  double statistic = 0.0;
+  int dof = 0;
+  double p_value = 1.0;
+  std::vector<std::string> objects;  // those that entered the test
+  bool available = false;
+};
+
+struct InvarianceResult {
+  std::vector<ObjectEstimate> objects;
+  FitResult shared;
+  EqualityTest wald, likelihood_ratio;
+  // Largest difference between two objects' estimates of a coefficient, in
+  // units of the combined sigma, and which.
+  double largest_difference_sigma = 0.0;
+  std::string largest_difference;
+  std::string verdict;
+  nlohmann::json report;  // aerofit.invariance/1
+};
+
+InvarianceResult TestInvariance(const std::vector<Observations>& observations,
+                                const FitSettings& settings);
+
+}  // namespace aerofit
+
+#endif  // AEROFIT_FIT_INVARIANCE_H_

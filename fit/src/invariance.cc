@@ -1,0 +1,232 @@
+#include "aerofit/fit/invariance.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "aerofit/core/error.h"
+#include "aerofit/fit/statistics.h"
+
+namespace aerofit {
+namespace {
+
+std::string Fmt(double v, int digits = 3) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+nlohmann::json Finite(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+InvarianceResult TestInvariance(const std::vector<Observations>& observations,
+                                const FitSettings& settings) {
+  InvarianceResult out;
+  // Objects in order of appearance.
+  std::vector<std::string> objects;
+  for (const Observations& o : observations) {
+    for (const FlightObservations& f : o.flights) {
+      if (std::find(objects.begin(), objects.end(), f.object) == objects.end()) {
+        objects.push_back(f.object);
+      }
+    }
+  }
+  if (objects.size() < 2) {
+    throw InputError("invariance needs flights of at least two objects (found " +
+                     std::to_string(objects.size()) + ")");
+  }
+  // Each object on its own.
+  FitSettings separate = settings;
+  separate.sharing = CoefficientSharing::kObject;
+  for (const std::string& name : objects) {
+    std::vector<Observations> subset;
+    for (const Observations& o : observations) {
+      Observations s = o;
+      s.flights.clear();
+      for (const FlightObservations& f : o.flights) {
+        if (f.object == name) s.flights.push_back(f);
+      }
+      if (!s.flights.empty()) subset.push_back(std::move(s));
+    }
+    const FitResult r = FitObservations(subset, separate);
+    if (!r.converged) {
+      throw WorkError("the fit of object '" + name + "' did not converge (" +
+                      r.termination + ")");
+    }
+    ObjectEstimate e;
+    e.object = name;
+    e.identifiable = r.identifiable;
+    e.chi2 = r.chi2;
+    e.observations = r.observations;
+    std::vector<int> idx;
+    for (std::size_t i = 0; i < r.parameters.size(); ++i) {
+      const FitParameter& p = r.parameters[i];
+      if (!p.coefficient) continue;
+      e.names.push_back(p.name.substr(p.name.find('.') + 1));
+      e.values.push_back(p.value);
+      e.sigmas.push_back(p.sigma);
+      idx.push_back(static_cast<int>(i));
+    }
+    for (const auto& [key, fam] : r.coefficients) {
+      (void)fam;
+      e.family = key;  // replaced below by the family name
+    }
+    e.family = FamilyName(subset.front().flights.front().scenario.body.family());
+    e.covariance.resize(idx.size(), idx.size());
+    for (std::size_t a = 0; a < idx.size(); ++a) {
+      for (std::size_t b = 0; b < idx.size(); ++b) {
+        e.covariance(a, b) = r.covariance(idx[a], idx[b]);
+      }
+    }
+    e.notes = r.unidentifiable;
+    for (const std::string& w : r.warnings) e.notes.push_back(w);
+    out.objects.push_back(e);
+  }
+  // All together with shared family coefficients.
+  FitSettings shared = settings;
+  shared.sharing = CoefficientSharing::kFamily;
+  out.shared = FitObservations(observations, shared);
+  if (!out.shared.converged) {
+    throw WorkError("the shared fit did not converge (" + out.shared.termination + ")");
+  }
+
+  // Likelihood ratio.
+  {
+    double chi2_sep = 0.0;
+    int k_sep = 0;
+    for (const ObjectEstimate& e : out.objects) chi2_sep += e.chi2;
+    // Determined parameters of the separate fits: refit ranks.
+    for (const ObjectEstimate& e : out.objects) {
+      k_sep += e.identifiable ? static_cast<int>(e.names.size()) : 0;
+    }
+    int k_shared = 0;
+    for (const FitParameter& p : out.shared.parameters) k_shared += p.coefficient;
+    // Unidentifiable objects contribute what their data determine: at most
+    // their observations.
+    for (const ObjectEstimate& e : out.objects) {
+      if (!e.identifiable) k_sep += std::min<int>(e.observations, e.names.size());
+    }
+    EqualityTest& lr = out.likelihood_ratio;
+    lr.statistic = std::max(0.0, out.shared.chi2 - chi2_sep);
+    lr.dof = k_sep - k_shared;
+    lr.objects = objects;
+    lr.available = lr.dof > 0;
+    lr.p_value = lr.available ? ChiSquareSurvival(lr.statistic, lr.dof) : std::nan("");
+  }
+  // Wald, per family, over identifiable objects.
+  {
+    EqualityTest& w = out.wald;
+    std::map<std::string, std::vector<const ObjectEstimate*>> by_family;
+    for (const ObjectEstimate& e : out.objects) {
+      if (e.identifiable && e.covariance.allFinite() && !e.names.empty()) {
+        by_family[e.family].push_back(&e);
+      }
+    }
+    for (const auto& [family, list] : by_family) {
+      if (list.size() < 2) continue;
+      const int p = static_cast<int>(list.front()->names.size());
+      bool same = true;
+      for (const ObjectEstimate* e : list) same &= e->names == list.front()->names;
+      if (!same) continue;
+      Eigen::MatrixXd info_sum = Eigen::MatrixXd::Zero(p, p);
+      Eigen::VectorXd weighted = Eigen::VectorXd::Zero(p);
+      std::vector<Eigen::MatrixXd> infos;
+      for (const ObjectEstimate* e : list) {
+        const Eigen::MatrixXd info = e->covariance.inverse();
+        infos.push_back(info);
+        info_sum += info;
+        weighted += info * Eigen::Map<const Eigen::VectorXd>(e->values.data(), p);
+      }
+      const Eigen::VectorXd mean = info_sum.ldlt().solve(weighted);
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const Eigen::VectorXd d =
+            Eigen::Map<const Eigen::VectorXd>(list[k]->values.data(), p) - mean;
+        w.statistic += d.dot(infos[k] * d);
+        w.objects.push_back(list[k]->object);
+      }
+      w.dof += static_cast<int>(list.size() - 1) * p;
+      // Largest pairwise difference per coefficient.
+      for (std::size_t a = 0; a < list.size(); ++a) {
+        for (std::size_t b = a + 1; b < list.size(); ++b) {
+          for (int i = 0; i < p; ++i) {
+            const double diff = list[a]->values[i] - list[b]->values[i];
+            const double s = std::sqrt(list[a]->covariance(i, i) + list[b]->covariance(i, i));
+            if (s > 0 && std::abs(diff) / s > out.largest_difference_sigma) {
+              out.largest_difference_sigma = std::abs(diff) / s;
+              out.largest_difference = list[a]->names[i] + ": " + list[a]->object + " " +
+                                       Fmt(list[a]->values[i], 4) + " vs " + list[b]->object +
+                                       " " + Fmt(list[b]->values[i], 4) + " (" +
+                                       Fmt(std::abs(diff) / s, 3) + " combined sigma)";
+            }
+          }
+        }
+      }
+    }
+    w.available = w.dof > 0;
+    w.p_value = w.available ? ChiSquareSurvival(w.statistic, w.dof) : std::nan("");
+  }
+  // The verdict, in plain words.
+  {
+    std::string v;
+    const EqualityTest& w = out.wald;
+    const EqualityTest& lr = out.likelihood_ratio;
+    const bool any = w.available || lr.available;
+    if (!any) {
+      v = "no test possible: fewer than two objects have identifiable coefficients "
+          "and the shared fit has no spare degrees of freedom";
+    } else {
+      const double p = std::min(w.available ? w.p_value : 1.0,
+                                lr.available ? lr.p_value : 1.0);
+      if (p >= 0.05) {
+        v = "consistent: one set of coefficients fits every object within the "
+            "uncertainties (smallest p = " + Fmt(p) + ")";
+      } else {
+        v = "not consistent: the objects need different coefficients (smallest p = " +
+            Fmt(p, 3) + ")";
+        if (!out.largest_difference.empty()) v += "; largest difference " + out.largest_difference;
+      }
+    }
+    std::vector<std::string> left_out;
+    for (const ObjectEstimate& e : out.objects) {
+      if (!e.identifiable) left_out.push_back(e.object);
+    }
+    if (!left_out.empty()) {
+      v += ". Not identifiable on their own (left out of the Wald test): ";
+      for (std::size_t i = 0; i < left_out.size(); ++i) v += (i ? ", " : "") + left_out[i];
+    }
+    out.verdict = v;
+  }
+  // The report.
+  nlohmann::json j;
+  j["format"] = "aerofit.invariance/1";
+  nlohmann::json objs = nlohmann::json::object();
+  for (const ObjectEstimate& e : out.objects) {
+    nlohmann::json o = {{"family", e.family}, {"identifiable", e.identifiable},
+                        {"chi2", e.chi2}, {"observations", e.observations}};
+    for (std::size_t i = 0; i < e.names.size(); ++i) {
+      o[e.names[i]] = {{"value", e.values[i]}, {"sigma", Finite(e.sigmas[i])}};
+    }
+    o["notes"] = e.notes;
+    objs[e.object] = o;
+  }
+  j["objects"] = objs;
+  j["shared"] = out.shared.report;
+  auto test_json = [](const EqualityTest& t) {
+    return nlohmann::json{{"statistic", t.statistic}, {"dof", t.dof},
+                          {"p_value", Finite(t.p_value)}, {"available", t.available},
+                          {"objects", t.objects}};
+  };
+  j["wald"] = test_json(out.wald);
+  j["likelihood_ratio"] = test_json(out.likelihood_ratio);
+  j["largest_difference"] = out.largest_difference;
+  j["verdict"] = out.verdict;
+  out.report = j;
+  return out;
+}
+
+}  // namespace aerofit
