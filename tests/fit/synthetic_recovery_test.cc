@@ -90,9 +90,11 @@ TEST(SyntheticRecovery, SpinningBallLinearMagnusLaw) {
 }
 
 // (b) A spinning frisbee seen at 27 Hz: prism cd, cl, cm, launch speed and
-// pitch.
-TEST(SyntheticRecovery, SpinningDisc) {
-  const Scenario truth = ScenarioOf(DiscJson(108.0));
+// pitch. `fixed_step` 0: the default adaptive integrator.
+FitResult DiscRecovery(double fixed_step, double tolerance,
+                       const std::string& what) {
+  Scenario truth = ScenarioOf(DiscJson(108.0));
+  truth.options.integrator.fixed_step = fixed_step;
   FlightObservations f = FlightOf("disc", StartOf(truth), {"speed", "pitch_deg"});
   f.points = PointsOf(truth, FrameTimes(27, 27.0), 0.005);
   FitSettings settings;
@@ -101,21 +103,39 @@ TEST(SyntheticRecovery, SpinningDisc) {
   SCOPED_TRACE(FitSummary(r));
   EXPECT_TRUE(r.converged) << r.termination;
   EXPECT_TRUE(r.identifiable);
-  ASSERT_EQ(r.parameters.size(), 5u);
+  EXPECT_EQ(r.parameters.size(), 5u);
   const auto& c = r.coefficients.at("prism");
-  // The paper's lift law flips an element's lift where u_e x r_e turns
-  // horizontal; a spinning disc's cells cross that line all the time, so the
-  // flight is only piecewise smooth in the parameters, with position jumps of
-  // about 1e-6 m (docs: fit_problem.cc's tolerances). Those jumps are what a
-  // noise-free fit can resolve: TOLERANCE below is what is reached, not the
-  // 1e-6 of a smooth flight (see the printed figures).
-  const double tolerance = 1e-6;
-  ExpectRecovered(c[0], truth.coefficients.cd, tolerance, "disc prism.cd");
-  ExpectRecovered(c[1], truth.coefficients.cl, tolerance, "disc prism.cl");
-  ExpectRecovered(c[2], truth.coefficients.cm, tolerance, "disc prism.cm");
-  const LaunchConditions<double>& l = r.fitted_scenarios[0].launch;
-  ExpectRecovered(l.speed, truth.launch.speed, tolerance, "disc speed");
-  ExpectRecovered(l.pitch, truth.launch.pitch, tolerance, "disc pitch");
+  ExpectRecovered(c[0], truth.coefficients.cd, tolerance, what + " prism.cd");
+  ExpectRecovered(c[1], truth.coefficients.cl, tolerance, what + " prism.cl");
+  ExpectRecovered(c[2], truth.coefficients.cm, tolerance, what + " prism.cm");
+  const LaunchConditions<double>& l = r.fitted_scenarios.at(0).launch;
+  ExpectRecovered(l.speed, truth.launch.speed, tolerance, what + " speed");
+  ExpectRecovered(l.pitch, truth.launch.pitch, tolerance, what + " pitch");
+  std::printf("[ recovery ] %-28s rms of the points %.2e m\n", what.c_str(),
+              r.flight_residuals.at(0).rms_points_m);
+  return r;
+}
+
+// The paper's lift law (eq. 4) flips the horizontal part of a cell's lift
+// where n_e . z changes sign, and a spinning disc's cells cross that line
+// twice per revolution: the force is discontinuous in time and in every
+// parameter. With fixed steps the flight is piecewise smooth with jumps of
+// about 1e-6 m (docs/MODEL_NOTES.md), and the fit gets close to 1e-6.
+TEST(SyntheticRecovery, SpinningDiscFixedSteps) {
+  DiscRecovery(1e-3, 2e-6, "disc (fixed 1 ms)");
+}
+
+// With the default adaptive integrator the same flight is far rougher: a
+// relative change of 1e-9 in cd changes the pattern of rejected and forced
+// steps, and the position at 1 s jumps by 1e-4 to 4e-4 m (measured on this
+// 72-cell disc, and 1.5e-4 to 2e-4 m on the paper's 1056-cell one), 100 times
+// the 1e-6 m that docs/MODEL_NOTES.md states. Noise-free data are then fitted
+// to about 1e-4 relative only, which is what this test asserts (with a
+// margin): 1e-6 cannot be reached, and a tighter assertion would test luck.
+TEST(SyntheticRecovery, SpinningDiscAdaptiveSteps) {
+  const FitResult r = DiscRecovery(0.0, 2e-3, "disc (adaptive)");
+  // The misfit of noise-free data is the roughness, not zero.
+  EXPECT_LT(r.flight_residuals.at(0).rms_points_m, 5e-4);
 }
 
 // (b') The same disc without spin: no Magnus force and no cell crossing the

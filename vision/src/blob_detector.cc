@@ -14,7 +14,9 @@ int AutoDetectionScale(int width) { return width >= 1800 ? 3 : (width >= 1280 ? 
 double BlobCandidate::Quality() const {
   const double q_fill = std::clamp((fill - 0.45) / 0.4, 0.05, 1.0);
   const double elongation = minor_px > 0 ? major_px / minor_px : 100.0;
-  const double q_elong = elongation <= 6.0 ? 1.0 : std::exp(-(elongation - 6.0) / 3.0);
+  // A frisbee seen edge-on is ten times longer than thick; edges of a
+  // drifting scene are longer still.
+  const double q_elong = elongation <= 15.0 ? 1.0 : std::exp(-(elongation - 15.0) / 5.0);
   return std::max(1e-3, q_fill * q_elong * colour_score);
 }
 
@@ -275,6 +277,10 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   const double min_perp2 = min_perp * min_perp;
   const double t = full_threshold_;
   double A = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0, Syy = 0;
+  // Moments of the pixels at least half covered, for the shape: a motion-blur
+  // streak of a convex object is convex there, its alpha-weighted moments are
+  // stretched by the blur ramps.
+  double H0 = 0, Hx = 0, Hy = 0, Hxx = 0, Hxy = 0, Hyy = 0;
   // Noise of the centroid: sum over fractional pixels of var(alpha) x^2,
   // accumulated as moments about the origin and centred afterwards.
   double N0 = 0, Nx = 0, Ny = 0, Nxx = 0, Nyy = 0;
@@ -323,6 +329,14 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
       }
       if (alpha <= 0) continue;
       const double px = box.x + x;
+      if (alpha >= 0.5) {
+        H0 += 1;
+        Hx += px;
+        Hy += py;
+        Hxx += px * px;
+        Hxy += px * py;
+        Hyy += py * py;
+      }
       A += alpha;
       Sx += alpha * px;
       Sy += alpha * py;
@@ -351,6 +365,15 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   c.minor_px = 2.0 * std::sqrt(l[0]);
   c.angle = std::atan2(axis.y(), axis.x());
   c.fill = A / (std::numbers::pi * c.major_px * c.minor_px);
+  if (H0 >= 20) {
+    const double hx = Hx / H0, hy = Hy / H0;
+    Eigen::Matrix2d hc;
+    hc(0, 0) = Hxx / H0 - hx * hx + 1.0 / 12.0;
+    hc(1, 1) = Hyy / H0 - hy * hy + 1.0 / 12.0;
+    hc(0, 1) = hc(1, 0) = Hxy / H0 - hx * hy;
+    const Eigen::Vector2d hl = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(hc).eigenvalues().cwiseMax(1.0 / 12.0);
+    c.fill = H0 / (std::numbers::pi * 4.0 * std::sqrt(hl[0] * hl[1]));
+  }
   const double var_u = (Nxx - 2 * cx * Nx + cx * cx * N0) / (A * A);
   const double var_v = (Nyy - 2 * cy * Ny + cy * cy * N0) / (A * A);
   c.sigma_px = std::sqrt(std::max({var_u, var_v, 0.0}) +

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -137,8 +138,9 @@ class FileVideoSource : public VideoSource {
 
  private:
   void OpenCapture() {
+    // FFmpeg only: the other backends have nothing to add for files and
+    // print warnings of their own when they fail.
     capture_.open(path_, cv::CAP_FFMPEG);
-    if (!capture_.isOpened()) capture_.open(path_, cv::CAP_ANY);
     if (!capture_.isOpened()) {
       throw InputError(path_ + ": cannot read the file as a video (corrupt, or "
                        "a format OpenCV does not decode)");
@@ -272,6 +274,9 @@ std::vector<std::string> ImageFilesIn(const std::string& directory) {
 
 std::unique_ptr<VideoSource> VideoSource::Open(const std::string& path,
                                                const VideoSourceOptions& options) {
+  // FFmpeg's own messages ("moov atom not found") would precede ours: keep
+  // them quiet unless the user asked for them (AV_LOG_QUIET = -8).
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
   if (options.fps != 0.0) CheckFps(options.fps);
   if (path.find('%') != std::string::npos) {
     if (!ValidPattern(path)) {

@@ -18,9 +18,10 @@
 // 3. Its uncertainty: the sensor noise propagated through the centroid,
 //    plus a floor (sigma_floor_px) for what the model leaves out.
 // 4. Shape: the alpha-weighted second moments give the ellipse of the blob;
-//    `fill` = area / ellipse area is ~1 for a ball or a disc, lower for
-//    people, other non-convex shapes and noise (and for long motion-blur
-//    streaks: about 0.8 for a streak 2.5 radii long).
+//    `fill` = area / moment-ellipse area of the pixels at least half covered
+//    (of the alpha map for blobs under 20 such pixels) is ~1 for a ball, a
+//    disc or a motion-blur streak of either, lower for people, other
+//    non-convex shapes and noise.
 #ifndef AEROFIT_VISION_BLOB_DETECTOR_H_
 #define AEROFIT_VISION_BLOB_DETECTOR_H_
 
@@ -41,7 +42,7 @@ struct BlobCandidate {
   double radius_px = 0.0;  // sqrt(area / pi)
   double major_px = 0.0, minor_px = 0.0;  // semi-axes of the moment ellipse
   double angle = 0.0;                     // of the major axis [rad]
-  double fill = 0.0;                      // area / (pi major minor)
+  double fill = 0.0;                      // area / moment-ellipse area
   double colour_score = 1.0;              // ColourModel::Score of the core, 1 without one
   double contrast = 0.0;                  // median |O - B| of the core (grey levels)
   cv::Vec3f colour = cv::Vec3f(0, 0, 0);  // mean BGR of the core
