@@ -3,6 +3,7 @@
 // aerofit calibrate --plane points.json (--size WxH | --intrinsics camera.json)
 //     [--focal F | --distance D] [--plane-y Y] [--out camera.json]
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -53,7 +54,20 @@ nlohmann::json Output(const CameraModel& cam, const std::string& method,
   return j;
 }
 
+void CheckWritableDirectory(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  if (path.empty() || path == "-") return;
+  const fs::path dir = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !fs::is_directory(dir, ec)) {
+    throw InputError(option + " " + path + ": the directory " + dir.string() +
+                     " does not exist");
+  }
+}
+
 int RunCalibrate(const CalibrateOptions& o) {
+  CheckWritableDirectory(o.out, "--out");
+
   const int modes = !o.input.empty() + !o.points.empty() + !o.plane.empty();
   if (modes != 1) {
     throw InputError("give one of: IMAGES_OR_VIDEO (chessboard), --points FILE (pose), "

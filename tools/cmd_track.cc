@@ -3,6 +3,7 @@
 //     [--radius MIN,MAX] [--max-missed N]
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -49,7 +50,21 @@ bool IsImageFile(const std::string& path) {
   return ext == ".png" || ext == ".jpg" || ext == "jpeg" || ext == ".PNG" || ext == ".JPG";
 }
 
+void CheckWritableDirectory(const std::string& path, const std::string& option) {
+  namespace fs = std::filesystem;
+  if (path.empty() || path == "-") return;
+  const fs::path dir = fs::path(path).parent_path();
+  std::error_code ec;
+  if (!dir.empty() && !fs::is_directory(dir, ec)) {
+    throw InputError(option + " " + path + ": the directory " + dir.string() +
+                     " does not exist");
+  }
+}
+
 int RunTrack(const TrackCommandOptions& o) {
+  CheckWritableDirectory(o.out, "--out");
+  CheckWritableDirectory(o.overlay, "--overlay");
+
   if (o.fps_given && !(o.fps > 0)) {
     throw InputError("--fps " + std::to_string(o.fps) + ": the frame rate must be positive");
   }

@@ -376,9 +376,86 @@ FitResult FitObservations(const std::vector<Observations>& observations,
                      ": expected none, huber or cauchy");
   }
   int total_iterations = 0;
-  for (int outer = 0; outer < (robust ? 12 : 1); ++outer) {
+  // Lower bounds by an active set: Ceres projects steps onto the bounds,
+  // which crawls when the optimum lies on one (the unconstrained step keeps
+  // pointing outside). A coefficient that reaches 0 is held there and the
+  // rest solved freely; at the end it is released if the cost would fall
+  // by raising it (the KKT condition).
+  std::map<std::string, std::array<bool, 3>> held;
+  for (const auto& [key, c] : coef) held[key] = {false, false, false};
+  auto apply_manifold = [&](const std::string& key) {
+    double* c = coef[key].data();
+    if (!problem.HasParameterBlock(c)) return;
+    std::vector<int> fixed;
+    for (int i = 0; i < 3; ++i) {
+      if (!coef_free[key][i] || held[key][i]) fixed.push_back(i);
+    }
+    if (fixed.size() == 3) {
+      problem.SetParameterBlockConstant(c);
+      return;
+    }
+    problem.SetParameterBlockVariable(c);
+    problem.SetManifold(c, fixed.empty() ? nullptr : new ceres::SubsetManifold(3, fixed));
+  };
+  auto hold_bounds = [&]() {
+    bool changed = false;
+    for (auto& [key, c] : coef) {
+      for (int i = 0; i < 3; ++i) {
+        if (coef_free[key][i] && !held[key][i] && c[i] <= 1e-12) {
+          c[i] = 0.0;
+          held[key][i] = true;
+          changed = true;
+        }
+      }
+      if (changed) apply_manifold(key);
+    }
+    return changed;
+  };
+  auto total_cost = [&]() {
+    double cost = 0.0;
+    problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+    return cost;
+  };
+  auto solve = [&]() {
+    ceres::Solver::Options short_options = options;
+    short_options.max_num_iterations = std::min(6, settings.max_iterations);
+    for (int round = 0; round < 4; ++round) {
+      ceres::Solve(short_options, &problem, &summary);
+      total_iterations += static_cast<int>(summary.iterations.size());
+      if (!summary.IsSolutionUsable()) return;
+      const bool changed = hold_bounds();
+      if (!changed && summary.termination_type == ceres::CONVERGENCE) break;
+    }
     ceres::Solve(options, &problem, &summary);
     total_iterations += static_cast<int>(summary.iterations.size());
+    if (!summary.IsSolutionUsable()) return;
+    hold_bounds();
+    // Release a held coefficient if raising it lowers the cost.
+    bool released = false;
+    for (auto& [key, c] : coef) {
+      for (int i = 0; i < 3; ++i) {
+        if (!held[key][i]) continue;
+        const double base = total_cost();
+        const double probe = 1e-4 * std::max(1e-2, std::abs(CoefficientBlockOf(
+                                                    flights.front().flight->scenario)[i]));
+        c[i] = probe;
+        const double raised = total_cost();
+        if (raised < base) {
+          held[key][i] = false;
+          released = true;
+          apply_manifold(key);
+        } else {
+          c[i] = 0.0;
+        }
+      }
+    }
+    if (released) {
+      ceres::Solve(options, &problem, &summary);
+      total_iterations += static_cast<int>(summary.iterations.size());
+    }
+  };
+  for (int outer = 0; outer < (robust ? 12 : 1); ++outer) {
+    solve();
     if (!robust || !summary.IsSolutionUsable()) break;
     double change = 0.0;
     for (ResidualRef& r : residual_refs) {
@@ -457,6 +534,39 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     out.chi2 = chi2;
   }
   out.cost = summary.final_cost;
+
+  // Holding at the bound was a solver aid: the analysis below sees every
+  // free coefficient again, so that an undetermined one is named as such and
+  // a determined one at 0 gets the sigma of the unconstrained problem.
+  {
+    for (auto& [key, h] : held) {
+      bool any = false;
+      for (int i = 0; i < 3; ++i) {
+        if (!h[i]) continue;
+        out.warnings.push_back(key + "." + kCoefNames[i] +
+                               " is at its lower bound 0 (the data push it "
+                               "below 0): its sigma is that of the "
+                               "unconstrained problem");
+        h[i] = false;
+        any = true;
+      }
+      if (any) apply_manifold(key);
+    }
+    blocks.clear();
+    for (auto& [key, c] : coef) {
+      if (!problem.HasParameterBlock(c.data()) || problem.IsParameterBlockConstant(c.data())) {
+        continue;
+      }
+      blocks.push_back(c.data());
+    }
+    for (std::size_t k = 0; k < flights.size(); ++k) {
+      double* lb = launch[k].data();
+      if (problem.HasParameterBlock(lb) && !problem.IsParameterBlockConstant(lb)) {
+        blocks.push_back(lb);
+      }
+    }
+    out.free_parameters = static_cast<int>(out.parameters.size());
+  }
 
   // Identifiability: SVD of the column-normalised Jacobian at the solution.
   {
@@ -556,10 +666,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     if (p.coefficient) {
       p.value = coef[p.block][p.index];
       p.sigma = sigma;
-      if (p.value <= 1e-12) {
-        out.warnings.push_back(p.name + " is at its lower bound 0: its sigma is "
-                               "that of the unconstrained problem");
-      }
+
     } else {
       int k = 0;
       while (flights[k].flight->name != p.block) ++k;
@@ -683,6 +790,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     for (int i = 0; i < 3; ++i) {
       if (block_family[key] == ElementFamily::kSurface && i == 1) continue;
       nlohmann::json v = {{"value", c[i]}, {"free", coef_free[key][i]}};
+      if (coef_free[key][i] && c[i] <= 1e-12) v["at_bound"] = true;
       if (coef_free[key][i]) {
         const double sg = out.coefficient_sigmas[key][i];
         v["sigma"] = std::isfinite(sg) ? nlohmann::json(sg) : nlohmann::json(nullptr);

@@ -82,10 +82,12 @@ FlightObservations ParseFlight(const nlohmann::json& j, const std::string& file,
   if (f.name.empty()) r.FailValue("name", "a non-empty name");
   f.object = r.Has("object") ? r.String("object") : f.name;
   if (f.object.empty()) r.FailValue("object", "a non-empty object name");
-  if (f.object.find('.') != std::string::npos ||
-      f.name.find('.') != std::string::npos) {
-    r.Fail(r.Has("object") ? "object" : "name",
+  if (f.name.find('.') != std::string::npos) {
+    r.Fail(r.Has("name") ? "name" : "scenario",
            "names may not contain '.' (it separates names in --free)");
+  }
+  if (f.object.find('.') != std::string::npos) {
+    r.Fail("object", "names may not contain '.' (it separates names in --free)");
   }
 
   if (r.Has("endpoints")) {

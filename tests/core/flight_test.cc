@@ -402,6 +402,31 @@ TEST(Flight, LinearLawScrewKickIsWellPosed) {
   EXPECT_LT((a.end.state.p_W - b.end.state.p_W).norm(), 1e-3);
 }
 
+TEST(Flight, UniformWindIsAGalileanShift) {
+  // In a wind W the flight relative to the air is the still-air flight of
+  // launch velocity v0 - W: p_wind(t) = p_still(t) + W t.
+  Scenario wind = Ball(40.0);
+  wind.air.wind = Vec3<double>(3.0, -2.0, 0.0);
+  wind.options.event.kind = EventKind::kNone;
+  wind.options.max_time = 0.4;
+  Scenario still = wind;
+  still.air.wind.setZero();
+  const RigidBodyState<double> s0 = InitialState(wind.launch);
+  const Vec3<double> v_rel = s0.v_W - wind.air.wind;
+  // Same orientation and spin; launch speed and direction of v_rel.
+  still.launch.speed = v_rel.norm();
+  still.launch.heading = std::atan2(v_rel[1], v_rel[0]);
+  const double gamma = std::asin(v_rel[2] / v_rel.norm());
+  // Keep x_B where it was: pitch stays, aoa = pitch - gamma, and the heading
+  // change would turn the body too, so compare a ball (orientation-free).
+  still.launch.aoa = still.launch.pitch - gamma;
+  const FlightResult<double> a = RunScenario(wind), b = RunScenario(still);
+  const Vec3<double> shifted = b.end.state.p_W + wind.air.wind * b.end.state.t;
+  // The sphere mesh turned by the heading change is not exactly the same
+  // mesh: a few micrometres of discretisation difference remain.
+  EXPECT_LT((a.end.state.p_W - shifted).norm(), 2e-5);
+}
+
 TEST(Flight, MoistAirDensityMatchesReferenceValues) {
   // Dry ISA sea level: 1.225 kg/m^3.
   EXPECT_NEAR(MoistAirDensity(15.0, 101325.0, 0.0), 1.225, 1e-3);

@@ -262,5 +262,46 @@ TEST(SyntheticRecovery, TimeOffset) {
   EXPECT_GT(p->sigma, 0.0);
 }
 
+// (d') The same with the clock started before the launch: the first frames
+// see the object before it is launched, where the model is p0 + v0 (t - t0)
+// (fit/sampled_flight.h), so the data for them are made that way too.
+TEST(SyntheticRecovery, TimeOffsetWithFramesBeforeTheLaunch) {
+  const Scenario truth = ScenarioOf(BallJson("paper", 0.02));
+  const double t0 = 0.137;
+  const std::vector<double> times = FrameTimes(30, 27.0);  // from 0: 4 before t0
+  std::vector<double> after;
+  for (double t : times) {
+    if (t >= t0) after.push_back(t);
+  }
+  const std::vector<PointObservation> flying = PointsOf(truth, after, 0.005, t0);
+  const RigidBodyState<double> s0 = InitialState(truth.launch);
+  FlightObservations f = FlightOf("ball", truth, {"speed", "t0"});
+  f.scenario.launch.speed *= 1.3;
+  for (double t : times) {
+    if (t >= t0) break;
+    PointObservation p;
+    p.t = t;
+    p.position = s0.p_W + s0.v_W * (t - t0);
+    p.sigma = 0.005;
+    f.points.push_back(p);
+  }
+  ASSERT_EQ(f.points.size(), 4u);
+  f.points.insert(f.points.end(), flying.begin(), flying.end());
+  FitSettings settings;
+  settings.start_factor = 1.3;
+  settings.free = {"cd", "cm"};
+  const FitResult r = FitObservations({ObservationsOf({f})}, settings);
+  SCOPED_TRACE(FitSummary(r));
+  EXPECT_TRUE(r.converged) << r.termination;
+  const auto& c = r.coefficients.at("surface");
+  ExpectRecovered(c[0], truth.coefficients.cd, kRecovery, "t0 (early) surface.cd");
+  ExpectRecovered(c[2], truth.coefficients.cm, kRecovery, "t0 (early) surface.cm");
+  ExpectRecovered(r.fitted_scenarios[0].launch.speed, truth.launch.speed,
+                  kRecovery, "t0 (early) speed");
+  const FitParameter* p = ParameterOf(r, "ball.t0");
+  ASSERT_NE(p, nullptr);
+  ExpectRecovered(p->value, t0, kRecovery, "t0 (early) t0");
+}
+
 }  // namespace
 }  // namespace aerofit

@@ -239,12 +239,26 @@ TEST_F(VisionCliTest, CalibrateExamplesWork) {
   cam = Json("camera.json");
   EXPECT_NEAR(cam["K"][0][0].get<double>(), f2, 0.01 * f2);
   EXPECT_EQ(cam["image_size"][0], 1280);
+
+  // A calibration that does not reach its RMS limit has failed: exit 1, no file.
+  r = Run("calibrate board_images --board 9x6 --square 0.025 --max-rms 0.0001 --out strict.json");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("did not converge"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists("strict.json"));
+  // Three points do not make a pose: bad input.
+  pts.erase(pts.begin() + 3, pts.end());
+  std::ofstream(dir_ / "three.json")
+      << nlohmann::json{{"format", "aerofit.pose_points/1"}, {"points", pts}}.dump();
+  r = Run("calibrate --points three.json --intrinsics intrinsics.json --out three_cam.json");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("at least 4"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists("three_cam.json"));
 }
 
 TEST_F(VisionCliTest, BadVideosAreInputErrorsAndLeaveNoFile) {
   std::ofstream(dir_ / "empty.mp4");
   std::ofstream(dir_ / "corrupt.mp4") << std::string(20000, 'x');
-  for (const std::string& video : {"missing.mp4", "empty.mp4", "corrupt.mp4"}) {
+  for (const std::string video : {"missing.mp4", "empty.mp4", "corrupt.mp4"}) {
     const Result r = Run("track " + video + " --out t.json --overlay m.png");
     EXPECT_EQ(r.code, 2) << video << ": " << r.err;
     EXPECT_NE(r.err.find(video), std::string::npos) << r.err;
@@ -295,11 +309,14 @@ TEST_F(VisionCliTest, BadOptionsAreInputErrors) {
            {"track clip.avi --overlay m.gif --out t.json", "m.gif"},
            {"track clip.avi --camera ../nowhere.json --out t.json", "nowhere.json"},
            {"track clip.avi --camera ball.json --out t.json", "ball.json"},
+           {"track clip.avi --out nodir/t.json --overlay m.png", "nodir"},
+           {"track clip.avi --out t.json --overlay nodir/m.png", "nodir"},
        }) {
     const Result r = Run(c.args);
     EXPECT_EQ(r.code, 2) << c.args << ": " << r.err;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << ": " << r.err;
     EXPECT_FALSE(Exists("t.json")) << c.args;
+    EXPECT_FALSE(Exists("m.png")) << c.args;
   }
   // The camera must match the video.
   std::ofstream(dir_ / "big.json") << R"({"format": "aerofit.camera/1", "image_size": [640, 360],

@@ -17,9 +17,12 @@ class TempDir {
  public:
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = info ? std::string(info->test_suite_name()) + "_" + info->name() : "x";
+    for (char& c : name) {
+      if (c == '/') c = '_';  // parameterised tests: "Clips/RenderTrackTest"
+    }
     path_ = std::filesystem::temp_directory_path() /
-            ("aerofit_vision_" + std::to_string(::getpid()) + "_" +
-             (info ? std::string(info->test_suite_name()) + "_" + info->name() : "x"));
+            ("aerofit_vision_" + std::to_string(::getpid()) + "_" + name);
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

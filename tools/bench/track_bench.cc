@@ -2,7 +2,7 @@
 // (the tracker's per-frame work; decoding excluded) on rendered clips of a
 // ball with distractors, 1280x720 and 1920x1080.
 //
-//   build-vision/tools/aerofit_bench --benchmark_filter=Track
+//   build-vision/tools/aerofit_bench --benchmark_filter=TrackFrames
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -87,7 +87,8 @@ void BM_TrackFrames(benchmark::State& state) {
   state.counters["frames"] = static_cast<double>(clip.frames.size());
 }
 
-BENCHMARK(BM_TrackFrames)->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime();
+// CPU time: the figure is per core, whatever else the machine runs.
+BENCHMARK(BM_TrackFrames)->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace aerofit

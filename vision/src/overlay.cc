@@ -6,6 +6,7 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "aerofit/core/atomic_file.h"
 #include "aerofit/core/error.h"
@@ -38,6 +39,14 @@ void Marker(cv::Mat* img, double x, double y, double r, TrackStatus s, int thick
 void Cross(cv::Mat* img, double x, double y, double r, const cv::Scalar& c) {
   cv::line(*img, Sub(x - r, y - r), Sub(x + r, y + r), c, 1, cv::LINE_AA, kShift);
   cv::line(*img, Sub(x - r, y + r), Sub(x + r, y - r), c, 1, cv::LINE_AA, kShift);
+}
+
+// "#12 detected" (built with a stream: GCC 12 warns falsely on "#" + string).
+std::string FrameLabel(int frame, const char* status = nullptr) {
+  std::ostringstream s;
+  s << '#' << frame;
+  if (status) s << ' ' << status;
+  return s.str();
 }
 
 void CheckSize(const VideoSource& source, const Track& track) {
@@ -109,7 +118,7 @@ Montage Montage::Build(VideoSource* source, const Track& track,
     const double cy = (f.uv.y() - tile.origin.y) * tile.scale;
     Marker(&out, cx, cy, std::max(f.radius_px, 3.0) * tile.scale, f.status);
     cv::rectangle(out, cv::Rect(0, 0, out.cols, out.rows), cv::Scalar(80, 80, 80));
-    cv::putText(out, "#" + std::to_string(f.frame) + " " + TrackStatusName(f.status),
+    cv::putText(out, FrameLabel(f.frame, TrackStatusName(f.status)),
                 cv::Point(4, 14), cv::FONT_HERSHEY_SIMPLEX, 0.4, kText, 1, cv::LINE_AA);
     out.copyTo(m.image_(tile.dst));
     m.tiles_.push_back(tile);
@@ -127,12 +136,12 @@ Montage Montage::Build(VideoSource* source, const Track& track,
   for (const TrackFrame* f : known) {
     Marker(&ov, f->uv.x() * s, f->uv.y() * s, 2.5, f->status);
   }
-  cv::putText(ov,
-              track.video + ": " + std::to_string(track.CountStatus(TrackStatus::kDetected)) +
-                  " detected, " + std::to_string(track.CountStatus(TrackStatus::kPredicted)) +
-                  " predicted, " + std::to_string(track.CountStatus(TrackStatus::kLost)) +
-                  " lost",
-              cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, kText, 1, cv::LINE_AA);
+  std::ostringstream title;
+  title << track.video << ": " << track.CountStatus(TrackStatus::kDetected) << " detected, "
+        << track.CountStatus(TrackStatus::kPredicted) << " predicted, "
+        << track.CountStatus(TrackStatus::kLost) << " lost";
+  cv::putText(ov, title.str(), cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, kText, 1,
+              cv::LINE_AA);
   return m;
 }
 
@@ -202,7 +211,7 @@ void WriteOverlayVideo(VideoSource* source, const Track& track, const std::strin
     for (std::size_t i = 1; i < trail.size(); ++i) {
       cv::line(img, trail[i - 1], trail[i], cv::Scalar(200, 200, 200), 1, cv::LINE_AA, kShift);
     }
-    cv::putText(img, "#" + std::to_string(frame.index), cv::Point(8, 20),
+    cv::putText(img, FrameLabel(frame.index), cv::Point(8, 20),
                 cv::FONT_HERSHEY_SIMPLEX, 0.6, kText, 1, cv::LINE_AA);
     sink.Write(img);
   }

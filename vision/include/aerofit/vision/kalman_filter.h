@@ -45,7 +45,7 @@ class ConstantAccelerationFilter {
  private:
   double q_ = 0.0, t_ = 0.0;
   Eigen::Matrix<double, 3, 2> x_ = Eigen::Matrix<double, 3, 2>::Zero();  // columns: u, v
-  Eigen::Matrix3d P_[2];
+  Eigen::Matrix3d P_[2] = {Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()};
 };
 
 }  // namespace aerofit

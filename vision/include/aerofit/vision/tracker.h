@@ -12,9 +12,13 @@
 //     - 2 ln(candidate quality),
 //
 // and a candidate whose area differs from the track's by more than 3x
-// (merged with a hand, a person, the border) is not a measurement: the
-// frame is "predicted". Other moving things (a person, a bird) get tracks of
-// their own.
+// (merged with a hand, a person, the border) is not a measurement. A
+// confirmed track left without a candidate looks again near its prediction
+// for something of its colour and size (BlobDetector::DetectNear: the object
+// split from what it passes); failing that the frame is "predicted". Each
+// track learns its measurement noise from its innovations (real blobs jitter
+// more than their centroid noise). Other moving things (a person, a bird)
+// get tracks of their own.
 //
 // At the end the object's track is the confirmed one with the highest score:
 // its summed candidate quality (shape, colour) times factors for moving fast

@@ -1,0 +1,85 @@
+// Whole fits: a 2 s frisbee flight seen at 27 fps (54 world points; cd, cl,
+// cm and 9 launch quantities free), autodiff against numeric differences,
+// and the paper refit.
+//   build/tools/aerofit_bench --benchmark_filter=Fit
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "aerofit/fit/fit_problem.h"
+#include "aerofit/fit/observations.h"
+
+namespace aerofit {
+namespace {
+
+Observations FrisbeeTrack() {
+  Observations obs;
+  obs.file = "benchmark";
+  FlightObservations f;
+  f.name = "throw";
+  f.object = "frisbee";
+  f.scenario = LoadScenario(std::string(AEROFIT_SOURCE_DIR) + "/datasets/paper/F2.json");
+  f.scenario.coefficients.cm = 0.01;
+  f.scenario.launch.height = 1.5;
+  // The data: the true flight at 27 fps with 5 mm noise.
+  Scenario truth = f.scenario;
+  truth.options.event.kind = EventKind::kNone;
+  truth.options.max_time = 2.01;
+  std::vector<double> times;
+  for (int k = 1; k <= 54; ++k) times.push_back(k / 27.0);
+  truth.sample_times = times;
+  const FlightResult<double> r = RunScenario(truth);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    PointObservation p;
+    p.t = times[k];
+    p.position = r.samples[k].p_W + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    p.sigma = 0.005;
+    f.points.push_back(p);
+  }
+  f.free_launch = {"speed", "pitch_deg", "heading_deg", "aoa_deg", "height",
+                   "x0",    "y0",        "spin_z",      "t0"};
+  // Start 10% off.
+  f.scenario.launch.speed *= 1.1;
+  f.scenario.launch.pitch *= 0.9;
+  f.scenario.launch.height *= 1.1;
+  f.scenario.launch.spin *= 0.9;
+  obs.flights.push_back(f);
+  return obs;
+}
+
+void BM_FitFrisbeeTrack(benchmark::State& state, bool numeric) {
+  const Observations obs = FrisbeeTrack();
+  FitSettings s;
+  s.numeric_diff = numeric;
+  s.start_factor = 1.2;
+  FitResult r;
+  for (auto _ : state) r = FitObservations({obs}, s);
+  state.counters["converged"] = r.converged;
+  state.counters["iterations"] = r.iterations;
+  state.counters["simulations"] = static_cast<double>(r.simulations);
+  state.counters["free"] = r.free_parameters;
+  state.counters["chi2_reduced"] = r.chi2_reduced;
+}
+BENCHMARK_CAPTURE(BM_FitFrisbeeTrack, autodiff, false)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_FitFrisbeeTrack, numeric, true)->Iterations(1)->Unit(benchmark::kSecond);
+
+void BM_FitPaper(benchmark::State& state) {
+  const std::string dir = std::string(AEROFIT_SOURCE_DIR) + "/datasets/paper/observations/";
+  const Observations balls = LoadObservations(dir + "balls.json");
+  const Observations frisbee = LoadObservations(dir + "frisbee.json");
+  long sims = 0;
+  for (auto _ : state) {
+    const FitResult a = FitObservations({balls}, FitSettings{});
+    const FitResult b = FitObservations({frisbee}, FitSettings{});
+    sims = a.simulations + b.simulations;
+    state.counters["iterations_balls"] = a.iterations;
+    state.counters["iterations_frisbee"] = b.iterations;
+  }
+  state.counters["simulations"] = static_cast<double>(sims);
+}
+BENCHMARK(BM_FitPaper)->Iterations(1)->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace aerofit
