@@ -42,3 +42,29 @@ if(AEROFIT_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# Installation: libraries, headers, the aerofit program and an exported
+# package, so that a downstream project can find_package(aerofit) and link
+# aerofit::fit (tests/consumer builds one against the installed tree).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS aerofit_core aerofit_vision aerofit_fit EXPORT aerofitTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+foreach(lib core vision fit)
+  install(DIRECTORY ${lib}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endforeach()
+if(TARGET aerofit)
+  install(TARGETS aerofit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+install(EXPORT aerofitTargets NAMESPACE aerofit::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerofit)
+configure_package_config_file(cmake/aerofitConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/aerofitConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerofit)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/aerofitConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/aerofitConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/aerofitConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aerofit)

@@ -31,3 +31,8 @@ if(AEROFIT_BUILD_TOOLS)
     target_compile_definitions(tools_tests PRIVATE AEROFIT_EXE="$<TARGET_FILE:aerofit>")
   endif()
 endif()
+
+# A downstream project built against the installed package.
+add_test(NAME PackageConsumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(PackageConsumer PROPERTIES TIMEOUT 600)

@@ -120,14 +120,16 @@ FitResult DiscRecovery(double fixed_step, double tolerance,
 // where n_e . z changes sign, and a spinning disc's cells cross that line
 // twice per revolution: the force is discontinuous in time and in every
 // parameter. With fixed steps the flight is piecewise smooth with jumps of
-// about 1e-6 m (docs/MODEL_NOTES.md), and the fit gets close to 1e-6.
+// about 1e-6 m (docs/MODEL_NOTES.md), and the fit reaches 1e-6 (measured:
+// 7e-7 at worst, on cd; the jumps are what limits it).
 TEST(SyntheticRecovery, SpinningDiscFixedSteps) {
-  DiscRecovery(1e-3, 2e-6, "disc (fixed 1 ms)");
+  DiscRecovery(1e-3, kRecovery, "disc (fixed 1 ms)");
 }
 
 // With the default adaptive integrator the same flight is far rougher: a
-// relative change of 1e-9 in cd changes the pattern of rejected and forced
-// steps, and the position at 1 s jumps by 1e-4 to 4e-4 m (measured on this
+// relative change of 1e-9 in cd changes the pattern of rejected steps (227
+// rejected beside 397 accepted in 1 s; 23 and none without spin), and the
+// position at 1 s jumps by 1e-4 to 4e-4 m (measured on this
 // 72-cell disc, and 1.5e-4 to 2e-4 m on the paper's 1056-cell one), 100 times
 // the 1e-6 m that docs/MODEL_NOTES.md states. Noise-free data are then fitted
 // to about 1e-4 relative only, which is what this test asserts (with a
