@@ -243,6 +243,32 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     }
   }
 
+  // Prism bodies fly on fixed 2 ms steps in a fit (unless their scenario
+  // sets a step): on a spinning disc the paper's lift flips make the adaptive
+  // controller's accept/reject sequence change with tiny parameter changes,
+  // which moves the flight by ~1e-4 m and leaves the solver chasing noise;
+  // on fixed steps the jumps are ~1e-6 m. 2 ms keeps the landing within
+  // 1 mm of 1 ms (Paper/PaperConvergence) (docs/MODEL_NOTES.md).
+  std::vector<FlightObservations> fixed_step_flights;
+  for (FlightRef& f : flights) {
+    if (f.flight->scenario.body.family() == ElementFamily::kPrism &&
+        f.flight->scenario.options.integrator.fixed_step <= 0.0) {
+      fixed_step_flights.push_back(*f.flight);
+    }
+  }
+  {
+    std::size_t next = 0;
+    fixed_step_flights.reserve(fixed_step_flights.size());
+    for (FlightRef& f : flights) {
+      if (f.flight->scenario.body.family() == ElementFamily::kPrism &&
+          f.flight->scenario.options.integrator.fixed_step <= 0.0) {
+        FlightObservations& copy = fixed_step_flights[next++];
+        copy.scenario.options.integrator.fixed_step = 2e-3;
+        f.flight = &copy;
+      }
+    }
+  }
+
   // Start values.
   std::vector<std::array<double, kLaunchBlockSize>> launch(flights.size());
   for (std::size_t k = 0; k < flights.size(); ++k) {
