@@ -17,7 +17,6 @@ constexpr int kMaxResolution = 2000;             // per mesh direction
 
 Eigen::Matrix3d ParseInertia(JsonReader& r) {
   const nlohmann::json& v = r.Value("inertia");
-  const std::string where = r.file() + ": key '" + r.PathOf("inertia") + "'";
   Eigen::Matrix3d I = Eigen::Matrix3d::Zero();
   if (v.is_array() && v.size() == 3 && v[0].is_number()) {
     for (int i = 0; i < 3; ++i) {
@@ -38,7 +37,6 @@ Eigen::Matrix3d ParseInertia(JsonReader& r) {
   } else {
     r.FailValue("inertia", "3 principal moments or a 3x3 matrix");
   }
-  (void)where;
   return I;
 }
 

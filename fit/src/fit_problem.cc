@@ -249,24 +249,20 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   // which moves the flight by ~1e-4 m and leaves the solver chasing noise;
   // on fixed steps the jumps are ~1e-6 m. 2 ms keeps the landing within
   // 1 mm of 1 ms (Paper/PaperConvergence) (docs/MODEL_NOTES.md).
+  auto needs_fixed_steps = [](const FlightObservations& f) {
+    return f.scenario.body.family() == ElementFamily::kPrism &&
+           f.scenario.options.integrator.fixed_step <= 0.0;
+  };
   std::vector<FlightObservations> fixed_step_flights;
-  for (FlightRef& f : flights) {
-    if (f.flight->scenario.body.family() == ElementFamily::kPrism &&
-        f.flight->scenario.options.integrator.fixed_step <= 0.0) {
-      fixed_step_flights.push_back(*f.flight);
-    }
+  for (const FlightRef& f : flights) {
+    if (needs_fixed_steps(*f.flight)) fixed_step_flights.push_back(*f.flight);
   }
-  {
-    std::size_t next = 0;
-    fixed_step_flights.reserve(fixed_step_flights.size());
-    for (FlightRef& f : flights) {
-      if (f.flight->scenario.body.family() == ElementFamily::kPrism &&
-          f.flight->scenario.options.integrator.fixed_step <= 0.0) {
-        FlightObservations& copy = fixed_step_flights[next++];
-        copy.scenario.options.integrator.fixed_step = 2e-3;
-        f.flight = &copy;
-      }
-    }
+  // Point at the copies only now: the vector no longer grows.
+  for (std::size_t k = 0, next = 0; k < flights.size(); ++k) {
+    if (!needs_fixed_steps(*flights[k].flight)) continue;
+    FlightObservations& copy = fixed_step_flights[next++];
+    copy.scenario.options.integrator.fixed_step = 2e-3;
+    flights[k].flight = &copy;
   }
 
   // Start values.

@@ -72,10 +72,6 @@ InvarianceResult TestInvariance(const std::vector<Observations>& observations,
       e.sigmas.push_back(p.sigma);
       idx.push_back(static_cast<int>(i));
     }
-    for (const auto& [key, fam] : r.coefficients) {
-      (void)fam;
-      e.family = key;  // replaced below by the family name
-    }
     e.family = FamilyName(subset.front().flights.front().scenario.body.family());
     e.covariance.resize(idx.size(), idx.size());
     for (std::size_t a = 0; a < idx.size(); ++a) {

@@ -201,13 +201,6 @@ FlightObservations ParseFlight(const nlohmann::json& j, const std::string& file,
 
 }  // namespace
 
-const std::vector<std::string>& LaunchParameterNames() {
-  static const std::vector<std::string> names = {
-      "speed", "pitch_deg", "heading_deg", "aoa_deg", "height", "x0",
-      "y0",    "spin",      "t0"};
-  return names;
-}
-
 Observations ParseObservations(const nlohmann::json& json,
                                const std::string& file,
                                const std::string& base_dir) {

@@ -59,11 +59,7 @@ void DrawPanel(const Panel& p) {
   yr.Pad();
   pladv(0);
   plvpor(0.1, 0.95, 0.15, 0.88);
-  if (p.equal_aspect) {
-    plwind(xr.lo, xr.hi, yr.lo, yr.hi);
-  } else {
-    plwind(xr.lo, xr.hi, yr.lo, yr.hi);
-  }
+  plwind(xr.lo, xr.hi, yr.lo, yr.hi);
   plcol0(kBlack);
   plschr(0, 0.9);
   if (p.x_ticks.empty()) {

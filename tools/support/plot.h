@@ -32,7 +32,6 @@ struct Panel {
   std::vector<Curve> curves;
   std::vector<Box> boxes;
   std::vector<ErrorBar> bars;
-  bool equal_aspect = false;
   // Tick labels for x positions 1..n (estimate plots); empty for numbers.
   std::vector<std::string> x_ticks;
 };

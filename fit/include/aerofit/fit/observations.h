@@ -72,9 +72,6 @@ struct Observations {
   std::vector<std::string> notes;
 };
 
-// Names accepted in `free_launch` and `priors`.
-const std::vector<std::string>& LaunchParameterNames();
-
 // Reads and validates an observations file; relative paths (scenarios,
 // cameras, tracks, meshes) are resolved against its directory. Throws
 // InputError naming the file and key.

@@ -31,7 +31,6 @@ bool SampledPositions(const Scenario& scenario, MagnusLaw magnus_law,
   const FlightResult<T> r = SimulateWithBlocks<T>(scenario, magnus_law, coef,
                                                   launch, options, flight_times);
   positions->resize(times.size());
-  const FlightSample<T>* first = nullptr;
   for (std::size_t k = 0; k < times.size(); ++k) {
     const FlightSample<T>& s = r.samples[k];
     if (!s.valid) return false;
@@ -41,7 +40,6 @@ bool SampledPositions(const Scenario& scenario, MagnusLaw magnus_law,
     } else {
       (*positions)[k] = s.p_W;
     }
-    (void)first;
   }
   return true;
 }
