@@ -4,6 +4,10 @@ add_library(aerofit_fit
   src/statistics.cc
   src/launch_parameters.cc
   src/observations.cc
+  src/import_util.cc
+  src/import_spindoe.cc
+  src/import_statcast.cc
+  src/import_tracker.cc
 )
 add_library(aerofit::fit ALIAS aerofit_fit)
 set_target_properties(aerofit_fit PROPERTIES EXPORT_NAME fit OUTPUT_NAME aerofit_fit)

@@ -3,6 +3,8 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/SVD>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -22,6 +24,10 @@ namespace aerofit {
 namespace {
 
 const char* kCoefNames[3] = {"cd", "cl", "cm"};
+// Above this many free parameters (many flights, each with launch
+// nuisances) the solver eliminates the launch blocks by a Schur complement,
+// and the identifiability and covariance use sparse QR.
+constexpr int kLargeProblem = 150;
 
 struct FlightRef {
   const Observations* file;
@@ -378,6 +384,37 @@ FitResult FitObservations(const std::vector<Observations>& observations,
 
   ceres::Solver::Options options;
   options.linear_solver_type = ceres::DENSE_QR;
+  // Many flights: each residual block sees one flight's launch block and one
+  // coefficient block, the structure of bundle adjustment. The Schur
+  // complement eliminates the launch blocks, so a step costs about as much
+  // as the flights' own small problems plus one of the coefficient size.
+  const bool large = out.free_parameters > kLargeProblem;
+  auto configure_linear_solver = [&]() {
+    options.linear_solver_type = ceres::DENSE_QR;
+    options.linear_solver_ordering.reset();
+    if (!large) return;
+    int variable_launch = 0, variable_coef = 0;
+    for (std::size_t k = 0; k < flights.size(); ++k) {
+      const double* lb = launch[k].data();
+      variable_launch += problem.HasParameterBlock(lb) && !problem.IsParameterBlockConstant(lb);
+    }
+    for (auto& [key, c] : coef) {
+      variable_coef += problem.HasParameterBlock(c.data()) &&
+                       !problem.IsParameterBlockConstant(c.data());
+    }
+    if (variable_launch == 0) return;
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (std::size_t k = 0; k < flights.size(); ++k) {
+      if (problem.HasParameterBlock(launch[k].data())) {
+        ordering->AddElementToGroup(launch[k].data(), 0);
+      }
+    }
+    for (auto& [key, c] : coef) {
+      if (problem.HasParameterBlock(c.data())) ordering->AddElementToGroup(c.data(), 1);
+    }
+    options.linear_solver_type = variable_coef ? ceres::DENSE_SCHUR : ceres::SPARSE_NORMAL_CHOLESKY;
+    if (variable_coef) options.linear_solver_ordering = ordering;
+  };
   options.max_num_iterations = settings.max_iterations;
   // The paper's lift law makes a spinning disc's flight piecewise smooth with
   // jumps of about 1e-6 m (docs/MODEL_NOTES.md): tighter tolerances only
@@ -439,15 +476,17 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     return cost;
   };
   auto solve = [&]() {
-    ceres::Solver::Options short_options = options;
-    short_options.max_num_iterations = std::min(6, settings.max_iterations);
     for (int round = 0; round < 4; ++round) {
+      configure_linear_solver();
+      ceres::Solver::Options short_options = options;
+      short_options.max_num_iterations = std::min(6, settings.max_iterations);
       ceres::Solve(short_options, &problem, &summary);
       total_iterations += static_cast<int>(summary.iterations.size());
       if (!summary.IsSolutionUsable()) return;
       const bool changed = hold_bounds();
       if (!changed && summary.termination_type == ceres::CONVERGENCE) break;
     }
+    configure_linear_solver();
     ceres::Solve(options, &problem, &summary);
     total_iterations += static_cast<int>(summary.iterations.size());
     if (!summary.IsSolutionUsable()) return;
@@ -472,6 +511,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       }
     }
     if (released) {
+      configure_linear_solver();
       ceres::Solve(options, &problem, &summary);
       total_iterations += static_cast<int>(summary.iterations.size());
     }
@@ -590,6 +630,8 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     out.free_parameters = static_cast<int>(out.parameters.size());
   }
 
+  const auto analysis_start = std::chrono::steady_clock::now();
+  out.seconds_solve = std::chrono::duration<double>(analysis_start - start_time).count();
   // Identifiability: SVD of the column-normalised Jacobian at the solution.
   {
     ceres::Problem::EvaluateOptions eo;
@@ -597,27 +639,59 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     ceres::CRSMatrix crs;
     double cost = 0.0;
     problem.Evaluate(eo, &cost, nullptr, nullptr, &crs);
-    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+    // Column-normalised, so that the rank and condition do not depend on
+    // the parameters' units.
+    const int n = crs.num_cols;
+    Eigen::VectorXd scale = Eigen::VectorXd::Zero(n);
     for (int r = 0; r < crs.num_rows; ++r) {
       for (int idx = crs.rows[r]; idx < crs.rows[r + 1]; ++idx) {
-        J(r, crs.cols[idx]) = crs.values[idx];
+        scale[crs.cols[idx]] += crs.values[idx] * crs.values[idx];
       }
     }
-    const int n = static_cast<int>(J.cols());
-    Eigen::VectorXd scale(n);
-    for (int c = 0; c < n; ++c) {
-      scale[c] = J.col(c).norm();
-      if (scale[c] > 0) J.col(c) /= scale[c];
+    scale = scale.cwiseSqrt();
+    auto normalised = [&](int idx) {
+      const double sc = scale[crs.cols[idx]];
+      return sc > 0 ? crs.values[idx] / sc : 0.0;
+    };
+    Eigen::VectorXd s;
+    Eigen::MatrixXd V;  // right singular vectors
+    double rank_tolerance = 1e-8;
+    if (n <= kLargeProblem) {
+      Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, n);
+      for (int r = 0; r < crs.num_rows; ++r) {
+        for (int idx = crs.rows[r]; idx < crs.rows[r + 1]; ++idx) J(r, crs.cols[idx]) = normalised(idx);
+      }
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+      s = svd.singularValues();
+      V = svd.matrixV();
+    } else {
+      // Many flights: the eigen-decomposition of the (sparse, cheap to form)
+      // normal matrix J^T J, whose eigenvalues are the squared singular
+      // values. Squaring costs half the digits, so the rank threshold below
+      // is 1e-7 instead of 1e-8 for this path.
+      std::vector<Eigen::Triplet<double>> triplets;
+      for (int r = 0; r < crs.num_rows; ++r) {
+        for (int idx = crs.rows[r]; idx < crs.rows[r + 1]; ++idx) {
+          triplets.emplace_back(r, crs.cols[idx], normalised(idx));
+        }
+      }
+      Eigen::SparseMatrix<double> Js(crs.num_rows, n);
+      Js.setFromTriplets(triplets.begin(), triplets.end());
+      const Eigen::MatrixXd N = Eigen::MatrixXd(Js.transpose() * Js);
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(N);
+      // Ascending eigenvalues -> descending singular values.
+      s = eig.eigenvalues().reverse().cwiseMax(0.0).cwiseSqrt();
+      V = eig.eigenvectors().rowwise().reverse();
+      rank_tolerance = 1e-7;
     }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
-    const Eigen::VectorXd s = svd.singularValues();
     const double smax = s.size() ? s[0] : 0.0;
     int rank = 0;
     for (int i = 0; i < s.size(); ++i) {
-      if (s[i] > 1e-8 * smax) ++rank;
+      if (s[i] > rank_tolerance * smax) ++rank;
     }
     for (int c = 0; c < n; ++c) {
       if (scale[c] == 0.0) {
+        out.no_effect.push_back(out.parameters[c].name);
         out.unidentifiable.push_back(out.parameters[c].name +
                                      " has no effect on any observation");
       }
@@ -627,8 +701,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     out.condition = smin > 0 ? smax / smin : std::numeric_limits<double>::infinity();
     if (rank < n) {
       out.identifiable = false;
-      const Eigen::MatrixXd V = svd.matrixV();
-      for (int k = rank; k < n; ++k) {
+      for (int k = rank; k < std::min<int>(n, V.cols()); ++k) {
         std::vector<std::string> names;
         for (int c = 0; c < n; ++c) {
           if (std::abs(V(c, k)) > 0.1) names.push_back(out.parameters[c].name);
@@ -656,25 +729,67 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     }
   }
 
+  const auto covariance_start = std::chrono::steady_clock::now();
+  out.seconds_identifiability =
+      std::chrono::duration<double>(covariance_start - analysis_start).count();
   // Covariance from Ceres, in the tangent space of the free parameters.
   const int n = out.free_parameters;
   out.covariance = Eigen::MatrixXd::Constant(n, n, std::nan(""));
   if (out.identifiable) {
     ceres::Covariance::Options copts;
-    copts.algorithm_type = ceres::DENSE_SVD;
+    copts.algorithm_type = n > kLargeProblem ? ceres::SPARSE_QR : ceres::DENSE_SVD;
     copts.min_reciprocal_condition_number = 1e-14;
     copts.num_threads = 1;
     ceres::Covariance covariance(copts);
     const std::vector<const double*> cblocks(blocks.begin(), blocks.end());
-    if (covariance.Compute(cblocks, &problem)) {
-      Eigen::MatrixXd C(n, n);
-      covariance.GetCovarianceMatrixInTangentSpace(cblocks, C.data());
-      // Ceres fills row-major; C is column-major and symmetric.
-      out.covariance = C.transpose();
+    if (n <= kLargeProblem) {
+      if (covariance.Compute(cblocks, &problem)) {
+        Eigen::MatrixXd C(n, n);
+        covariance.GetCovarianceMatrixInTangentSpace(cblocks, C.data());
+        // Ceres fills row-major; C is column-major and symmetric.
+        out.covariance = C.transpose();
+      } else {
+        out.warnings.push_back("Ceres could not compute the covariance");
+      }
     } else {
-      out.warnings.push_back("Ceres could not compute the covariance");
+      // Many flights: the coefficients' rows and each launch block's own
+      // block, not the million nuisance-nuisance entries nobody reads
+      // (left NaN).
+      std::set<const double*> coef_blocks;
+      for (auto& [key, c] : coef) coef_blocks.insert(c.data());
+      std::vector<int> offset(cblocks.size() + 1, 0);
+      for (std::size_t b = 0; b < cblocks.size(); ++b) {
+        offset[b + 1] = offset[b] + problem.ParameterBlockTangentSize(cblocks[b]);
+      }
+      std::vector<std::pair<const double*, const double*>> pairs;
+      std::vector<std::pair<int, int>> index_pairs;
+      for (std::size_t a = 0; a < cblocks.size(); ++a) {
+        for (std::size_t b = a; b < cblocks.size(); ++b) {
+          if (a == b || coef_blocks.count(cblocks[a]) || coef_blocks.count(cblocks[b])) {
+            pairs.emplace_back(cblocks[a], cblocks[b]);
+            index_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
+          }
+        }
+      }
+      if (covariance.Compute(pairs, &problem)) {
+        for (const auto& [a, b] : index_pairs) {
+          const int na = offset[a + 1] - offset[a], nb = offset[b + 1] - offset[b];
+          std::vector<double> buf(na * nb);
+          covariance.GetCovarianceBlockInTangentSpace(cblocks[a], cblocks[b], buf.data());
+          for (int i = 0; i < na; ++i) {
+            for (int j = 0; j < nb; ++j) {
+              out.covariance(offset[a] + i, offset[b] + j) = buf[i * nb + j];
+              out.covariance(offset[b] + j, offset[a] + i) = buf[i * nb + j];
+            }
+          }
+        }
+      } else {
+        out.warnings.push_back("Ceres could not compute the covariance");
+      }
     }
   }
+  out.seconds_covariance =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - covariance_start).count();
   out.correlation = out.covariance;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -805,6 +920,9 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   j["iterations"] = out.iterations;
   j["simulations"] = out.simulations;
   j["seconds"] = out.seconds;
+  j["seconds_by_phase"] = {{"solve", out.seconds_solve},
+                           {"identifiability", out.seconds_identifiability},
+                           {"covariance", out.seconds_covariance}};
   j["differentiation"] = settings.numeric_diff ? "numeric (central)" : "autodiff (ceres::Jet)";
   nlohmann::json blocks_json;
   for (const auto& [key, c] : coef) {
@@ -851,10 +969,17 @@ FitResult FitObservations(const std::vector<Observations>& observations,
                 {"sharing", settings.sharing == CoefficientSharing::kFamily ? "family" : "object"}};
   nlohmann::json names = nlohmann::json::array(), cov = nlohmann::json::array(),
                  cor = nlohmann::json::array();
+  // A large problem's matrix would be mostly launch nuisances (a million
+  // entries for 200 flights): the report keeps the coefficients' part; each
+  // nuisance keeps its sigma.
+  std::vector<int> shown;
   for (int a = 0; a < n; ++a) {
+    if (n <= kLargeProblem || out.parameters[a].coefficient) shown.push_back(a);
+  }
+  for (int a : shown) {
     names.push_back(out.parameters[a].name);
     nlohmann::json row = nlohmann::json::array(), crow = nlohmann::json::array();
-    for (int b = 0; b < n; ++b) {
+    for (int b : shown) {
       row.push_back(sanitize(out.covariance(a, b)));
       crow.push_back(sanitize(out.correlation(a, b)));
     }
@@ -865,6 +990,9 @@ FitResult FitObservations(const std::vector<Observations>& observations,
                      {"correlation", cor},    {"rank", out.rank},
                      {"condition", sanitize(out.condition)},
                      {"identifiable", out.identifiable},
+                     {"scope", static_cast<int>(shown.size()) == n
+                                   ? "all free parameters"
+                                   : "coefficients only (the nuisances' sigmas are under nuisance)"},
                      {"units", "block units: coefficients, m/s, rad, m, rad/s, s"}};
   if (!out.identifiable) j["unidentifiable"] = out.unidentifiable;
   nlohmann::json nuisance = nlohmann::json::object();
@@ -897,12 +1025,19 @@ std::string FitSummary(const FitResult& r) {
     << r.iterations << " iterations, " << r.simulations << " simulations, "
     << Fmt(r.seconds, 3) << " s; magnus law " << MagnusLawName(r.magnus_law) << "\n";
   s << "  parameter                 value        sigma\n";
+  const bool many = r.parameters.size() > 40;
+  int hidden = 0;
   for (const FitParameter& p : r.parameters) {
+    if (many && !p.coefficient) {
+      ++hidden;
+      continue;
+    }
     char b[160];
     std::snprintf(b, sizeof b, "  %-24s %-12.6g %-12.4g\n", p.name.c_str(),
                   p.value, p.sigma);
     s << b;
   }
+  if (hidden) s << "  (" << hidden << " launch nuisances: see the report's nuisance)\n";
   char b[200];
   std::snprintf(b, sizeof b,
                 "  chi2 %.4g, %d observations, %d free, reduced chi2 %.4g, AIC "
@@ -910,7 +1045,22 @@ std::string FitSummary(const FitResult& r) {
                 r.chi2, r.observations, r.free_parameters, r.chi2_reduced, r.aic,
                 r.bic, r.rank, r.condition);
   s << b;
+  if (r.flight_residuals.size() > 20) {
+    // Many flights: the spread of the per-flight point RMS, not every line.
+    std::vector<double> rms;
+    for (const FlightFitResiduals& f : r.flight_residuals) {
+      if (f.n_points) rms.push_back(f.rms_points_m);
+    }
+    std::sort(rms.begin(), rms.end());
+    s << "  " << r.flight_residuals.size() << " flights";
+    if (!rms.empty()) {
+      s << "; points rms per flight: median " << Fmt(rms[rms.size() / 2]) << " m, 90% "
+        << Fmt(rms[rms.size() * 9 / 10]) << " m, max " << Fmt(rms.back()) << " m";
+    }
+    s << " (each flight in the report's residuals)\n";
+  }
   for (const FlightFitResiduals& f : r.flight_residuals) {
+    if (r.flight_residuals.size() > 20) break;
     s << "  " << f.name << ":";
     if (f.n_endpoints) s << " endpoints rms " << Fmt(f.rms_endpoints);
     if (f.n_points) s << " points rms " << Fmt(f.rms_points_m) << " m";

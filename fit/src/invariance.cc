@@ -53,7 +53,30 @@ InvarianceResult TestInvariance(const std::vector<Observations>& observations,
       }
       if (!s.flights.empty()) subset.push_back(std::move(s));
     }
-    const FitResult r = FitObservations(subset, separate);
+    FitResult r = FitObservations(subset, separate);
+    // A coefficient that no observation of this object depends on (cm of a
+    // ball that does not spin) is fixed and the object refitted, so that
+    // what the object does determine enters the tests.
+    std::vector<std::string> dropped;
+    if (r.converged && !r.no_effect.empty()) {
+      FitSettings again = separate;
+      again.free.clear();
+      for (const std::string& e : separate.free) {
+        const std::string tail = e.substr(e.find('.') == std::string::npos ? 0 : e.find('.') + 1);
+        if (tail != "cd" && tail != "cl" && tail != "cm") again.free.push_back(e);
+      }
+      bool any_left = false;
+      for (const FitParameter& p : r.parameters) {
+        if (!p.coefficient) continue;
+        if (std::find(r.no_effect.begin(), r.no_effect.end(), p.name) != r.no_effect.end()) {
+          dropped.push_back(p.name.substr(p.name.find('.') + 1));
+          continue;
+        }
+        again.free.push_back(p.name);
+        any_left = true;
+      }
+      if (any_left) r = FitObservations(subset, again);
+    }
     if (!r.converged) {
       throw WorkError("the fit of object '" + name + "' did not converge (" +
                       r.termination + ")");
@@ -80,6 +103,9 @@ InvarianceResult TestInvariance(const std::vector<Observations>& observations,
       }
     }
     e.notes = r.unidentifiable;
+    for (const std::string& d : dropped) {
+      e.notes.push_back(d + " fixed: no observation of " + name + " depends on it");
+    }
     for (const std::string& w : r.warnings) e.notes.push_back(w);
     out.objects.push_back(e);
   }
@@ -125,38 +151,58 @@ InvarianceResult TestInvariance(const std::vector<Observations>& observations,
     }
     for (const auto& [family, list] : by_family) {
       if (list.size() < 2) continue;
-      const int p = static_cast<int>(list.front()->names.size());
-      bool same = true;
-      for (const ObjectEstimate* e : list) same &= e->names == list.front()->names;
-      if (!same) continue;
-      Eigen::MatrixXd info_sum = Eigen::MatrixXd::Zero(p, p);
-      Eigen::VectorXd weighted = Eigen::VectorXd::Zero(p);
-      std::vector<Eigen::MatrixXd> infos;
+      // Objects may determine different coefficients (a drop only cd):
+      // equality is the linear hypothesis theta_k = S_k mu, tested by
+      // generalised least squares over the union of their coefficients.
+      std::vector<std::string> uni;
       for (const ObjectEstimate* e : list) {
+        for (const std::string& nm : e->names) {
+          if (std::find(uni.begin(), uni.end(), nm) == uni.end()) uni.push_back(nm);
+        }
+      }
+      const int q = static_cast<int>(uni.size());
+      Eigen::MatrixXd info_sum = Eigen::MatrixXd::Zero(q, q);
+      Eigen::VectorXd weighted = Eigen::VectorXd::Zero(q);
+      std::vector<Eigen::MatrixXd> infos, selections;
+      int total = 0;
+      for (const ObjectEstimate* e : list) {
+        const int p = static_cast<int>(e->names.size());
+        Eigen::MatrixXd S = Eigen::MatrixXd::Zero(p, q);
+        for (int i = 0; i < p; ++i) {
+          S(i, std::find(uni.begin(), uni.end(), e->names[i]) - uni.begin()) = 1.0;
+        }
         const Eigen::MatrixXd info = e->covariance.inverse();
         infos.push_back(info);
-        info_sum += info;
-        weighted += info * Eigen::Map<const Eigen::VectorXd>(e->values.data(), p);
+        selections.push_back(S);
+        info_sum += S.transpose() * info * S;
+        weighted += S.transpose() * info * Eigen::Map<const Eigen::VectorXd>(e->values.data(), p);
+        total += p;
       }
+      if (total <= q) continue;
       const Eigen::VectorXd mean = info_sum.ldlt().solve(weighted);
       for (std::size_t k = 0; k < list.size(); ++k) {
+        const int p = static_cast<int>(list[k]->names.size());
         const Eigen::VectorXd d =
-            Eigen::Map<const Eigen::VectorXd>(list[k]->values.data(), p) - mean;
+            Eigen::Map<const Eigen::VectorXd>(list[k]->values.data(), p) - selections[k] * mean;
         w.statistic += d.dot(infos[k] * d);
         w.objects.push_back(list[k]->object);
       }
-      w.dof += static_cast<int>(list.size() - 1) * p;
-      // Largest pairwise difference per coefficient.
+      w.dof += total - q;
+      // Largest pairwise difference per coefficient both objects determine.
       for (std::size_t a = 0; a < list.size(); ++a) {
         for (std::size_t b = a + 1; b < list.size(); ++b) {
-          for (int i = 0; i < p; ++i) {
-            const double diff = list[a]->values[i] - list[b]->values[i];
-            const double s = std::sqrt(list[a]->covariance(i, i) + list[b]->covariance(i, i));
+          for (std::size_t i = 0; i < list[a]->names.size(); ++i) {
+            const auto it = std::find(list[b]->names.begin(), list[b]->names.end(),
+                                      list[a]->names[i]);
+            if (it == list[b]->names.end()) continue;
+            const std::size_t jb = it - list[b]->names.begin();
+            const double diff = list[a]->values[i] - list[b]->values[jb];
+            const double s = std::sqrt(list[a]->covariance(i, i) + list[b]->covariance(jb, jb));
             if (s > 0 && std::abs(diff) / s > out.largest_difference_sigma) {
               out.largest_difference_sigma = std::abs(diff) / s;
               out.largest_difference = list[a]->names[i] + ": " + list[a]->object + " " +
                                        Fmt(list[a]->values[i], 4) + " vs " + list[b]->object +
-                                       " " + Fmt(list[b]->values[i], 4) + " (" +
+                                       " " + Fmt(list[b]->values[jb], 4) + " (" +
                                        Fmt(std::abs(diff) / s, 3) + " combined sigma)";
             }
           }

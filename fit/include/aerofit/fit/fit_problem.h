@@ -65,6 +65,7 @@ struct FitResult {
   int iterations = 0;
   long simulations = 0;
   double seconds = 0.0;
+  double seconds_solve = 0.0, seconds_identifiability = 0.0, seconds_covariance = 0.0;
 
   std::vector<FitParameter> parameters;  // the free ones, in covariance order
   Eigen::MatrixXd covariance, correlation;
@@ -72,6 +73,7 @@ struct FitResult {
   double condition = 0.0;
   bool identifiable = true;
   std::vector<std::string> unidentifiable;  // plain sentences
+  std::vector<std::string> no_effect;       // free parameters no residual depends on
 
   int observations = 0, free_parameters = 0;
   double chi2 = 0.0, chi2_reduced = 0.0, aic = 0.0, bic = 0.0;

@@ -1,0 +1,156 @@
+// Statcast (Baseball Savant) pitch export. Each pitch carries the
+// 9-parameter fit of the tracking system: velocity (vx0, vy0, vz0) [ft/s]
+// and constant acceleration (ax, ay, az) [ft/s^2] at the reference point
+// y = 50 ft, plus where the pitch crossed the front of the plate (plate_x,
+// plate_z at y = 17/12 ft). Axes: x to the catcher's right, y from the plate
+// towards the pitcher, z up. The position at y = 50 ft is not in the export:
+// it follows from the plate crossing and the constant acceleration.
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "aerofit/core/error.h"
+#include "aerofit/fit/measurement_import.h"
+#include "import_util.h"
+
+namespace aerofit {
+
+namespace fs = std::filesystem;
+using import::TimedPoint;
+
+namespace {
+
+constexpr double kFoot = 0.3048;
+constexpr double kYRef = 50.0;            // ft
+constexpr double kYPlate = 17.0 / 12.0;   // ft, front of home plate
+constexpr double kPi = 3.14159265358979323846;
+
+}  // namespace
+
+ImportedObservations ImportStatcast(const std::string& csv_file,
+                                    const StatcastImportOptions& o) {
+  if (o.points < 4 || o.points > 1000) {
+    throw InputError("--points " + std::to_string(o.points) + ": expected 4 to 1000");
+  }
+  const import::TextTable t = import::ReadTable(csv_file, ',', true);
+  const char* required[] = {"pitch_type", "game_date", "game_pk", "at_bat_number",
+                            "pitch_number", "vx0", "vy0", "vz0", "ax", "ay", "az",
+                            "plate_x", "plate_z", "release_spin_rate", "spin_axis"};
+  std::map<std::string, int> col;
+  for (const char* c : required) col[c] = t.Column(c);
+  const std::set<std::string> types(o.pitch_types.begin(), o.pitch_types.end());
+
+  ImportedObservations out;
+  nlohmann::json flights = nlohmann::json::array();
+  std::map<std::string, int> per_type;
+  int incomplete = 0, no_crossing = 0;
+  std::set<std::string> names;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    const std::vector<std::string>& row = t.rows[r];
+    auto field = [&](const char* c) -> std::string {
+      const int i = col[c];
+      return i < static_cast<int>(row.size()) ? row[i] : std::string();
+    };
+    const std::string type = field("pitch_type");
+    if (!types.empty() && !types.count(type)) continue;
+    if (o.max_pitches > 0 && out.flights >= o.max_pitches) break;
+    double v[12];
+    const char* numeric[] = {"vx0", "vy0", "vz0", "ax", "ay", "az", "plate_x", "plate_z",
+                             "release_spin_rate", "spin_axis", "at_bat_number",
+                             "pitch_number"};
+    bool ok = true;
+    for (int k = 0; k < 12; ++k) ok &= import::TryParseNumber(field(numeric[k]), &v[k]);
+    if (!ok) {
+      ++incomplete;
+      continue;
+    }
+    const Eigen::Vector3d v0(v[0], v[1], v[2]), a(v[3], v[4], v[5]);
+    // Time from y = 50 ft to the front of the plate: 50 + vy t + ay t^2 / 2 = 17/12.
+    const double A = 0.5 * a.y(), B = v0.y(), C = kYRef - kYPlate;
+    double t_plate = std::nan("");
+    if (std::abs(A) < 1e-12) {
+      if (B < 0) t_plate = -C / B;
+    } else {
+      const double disc = B * B - 4 * A * C;
+      if (disc >= 0) {
+        const double s = std::sqrt(disc);
+        const double r1 = (-B - s) / (2 * A), r2 = (-B + s) / (2 * A);
+        t_plate = std::min(r1 > 0 ? r1 : INFINITY, r2 > 0 ? r2 : INFINITY);
+      }
+    }
+    if (!std::isfinite(t_plate) || t_plate > 2.0 || B >= 0) {
+      ++no_crossing;
+      continue;
+    }
+    const Eigen::Vector3d p0(v[6] - v0.x() * t_plate - 0.5 * a.x() * t_plate * t_plate, kYRef,
+                             v[7] - v0.z() * t_plate - 0.5 * a.z() * t_plate * t_plate);
+    std::vector<TimedPoint> pts;
+    for (int k = 0; k < o.points; ++k) {
+      const double tk = t_plate * k / (o.points - 1);
+      pts.push_back({tk, (p0 + v0 * tk + 0.5 * a * tk * tk) * kFoot});
+    }
+    import::KinematicState state;
+    state.p = p0 * kFoot;
+    state.v = v0 * kFoot;
+    // Spin: release_spin_rate [rpm] about the 2-D spin_axis [deg], taken as
+    // wholly transverse: w = |w| (cos a, 0, sin a) (180 deg = backspin,
+    // w along -x; the check against the measured break is in
+    // docs/REAL_DATA.md).
+    const double rate = v[8] * 2.0 * kPi / 60.0;
+    const double axis = v[9] * kPi / 180.0;
+    const Eigen::Vector3d w(rate * std::cos(axis), 0.0, rate * std::sin(axis));
+    std::string name = "pitch_" + field("game_pk") + "_" +
+                       std::to_string(static_cast<int>(v[10])) + "_" +
+                       std::to_string(static_cast<int>(v[11]));
+    for (char& c : name) {
+      if (c == '.' || c == ' ') c = '_';
+    }
+    if (!names.insert(name).second) continue;  // a duplicated row
+    nlohmann::json f = {
+        {"name", name},
+        {"object", "baseball"},
+        {"scenario", import::SphereScenario(name, o.mass, o.radius, 0.4, o.ball, 0.075, 0.02,
+                                            state, w, t_plate)},
+        {"points", import::PointsJson(pts, 0.0, o.sigma)},
+        {"free_launch", {"speed", "pitch_deg", "heading_deg", "height", "x0", "y0"}},
+        {"_source", {{"line", t.lines[r]},
+                     {"pitch_type", type},
+                     {"game_date", field("game_date")},
+                     {"spin_rpm", v[8]},
+                     {"spin_axis_deg", v[9]},
+                     {"accel_ft_s2", {a.x(), a.y(), a.z()}}}},
+    };
+    flights.push_back(f);
+    ++per_type[type];
+    ++out.flights;
+    out.points += o.points;
+  }
+  if (out.flights == 0) {
+    throw InputError(csv_file + ": no usable pitch" +
+                     (types.empty() ? std::string() : " of the chosen types"));
+  }
+  std::vector<std::string> notes;
+  std::string counts;
+  for (const auto& [k, n] : per_type) counts += (counts.empty() ? "" : ", ") + k + " " + std::to_string(n);
+  notes.push_back(std::to_string(out.flights) + " pitches (" + counts + ") from " +
+                  fs::path(csv_file).filename().string());
+  notes.push_back("each pitch: " + std::to_string(o.points) +
+                  " world points sampled from its 9-parameter constant-acceleration fit "
+                  "between y = 50 ft and the front of the plate, sigma " +
+                  import::Fmt(o.sigma, 3) + " m per coordinate (assumed tracking precision); "
+                  "launch state at y = 50 ft free as nuisances");
+  notes.push_back("spin: release_spin_rate about spin_axis, taken as all transverse "
+                  "(no spin efficiency in the export): the paper's Magnus law uses only "
+                  "its direction, the linear law's Cm is then a lower bound");
+  notes.push_back("ball: sphere r = " + import::Fmt(o.radius) + " m, m = " +
+                  import::Fmt(o.mass) + " kg, I = 0.4 m r^2; air rho " + import::Fmt(o.ball.rho) +
+                  " kg/m^3 (assumed: ballpark weather not in the export)");
+  if (incomplete) notes.push_back(std::to_string(incomplete) + " rows with missing values skipped");
+  if (no_crossing) notes.push_back(std::to_string(no_crossing) + " rows that never reach the plate skipped");
+  out.notes = notes;
+  out.observations = import::ObservationsJson(flights, notes);
+  return out;
+}
+
+}  // namespace aerofit

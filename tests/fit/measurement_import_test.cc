@@ -1,0 +1,273 @@
+// The readers of real measurements (measurement_import.h) on small excerpts
+// written for these tests in the real files' layout (tests/data/real_layout,
+// made by its make_excerpts.py), and a SpinDOE-layout flight made by the
+// simulator whose coefficients an import and a fit must recover.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "aerofit/core/error.h"
+#include "aerofit/core/flight.h"
+#include "aerofit/fit/fit_problem.h"
+#include "aerofit/fit/launch_parameters.h"
+#include "aerofit/fit/measurement_import.h"
+#include "aerofit/fit/observations.h"
+#include "test_util.h"
+
+namespace aerofit {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Layout(const std::string& name) {
+  return std::string(AEROFIT_TEST_DATA_DIR) + "/real_layout/" + name;
+}
+
+Observations Parse(const ImportedObservations& r) {
+  return ParseObservations(r.observations, "imported.json", "");
+}
+
+bool NotesContain(const ImportedObservations& r, const std::string& what) {
+  for (const std::string& n : r.notes) {
+    if (n.find(what) != std::string::npos) return true;
+  }
+  return false;
+}
+
+void ExpectInputError(const std::function<void()>& f, const std::string& fragment) {
+  try {
+    f();
+    ADD_FAILURE() << "expected an InputError mentioning '" << fragment << "'";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+// --- SpinDOE -------------------------------------------------------------
+
+TEST(SpinDoeImport, SplitsAtBounceAndStrokeAndLeavesOutSuspectSpins) {
+  const ImportedObservations r = ImportSpinDoe(Layout("spindoe"), {});
+  const Observations obs = Parse(r);
+  ASSERT_EQ(obs.flights.size(), 2u);  // 000 and 002; 001 spins at 700 rad/s
+  EXPECT_EQ(obs.flights[0].name, "spindoe_000");
+  EXPECT_EQ(obs.flights[1].name, "spindoe_002");
+  EXPECT_TRUE(NotesContain(r, "001.csv (|w| = 700.3 rad/s)"));
+  // 000 bounces at its 29th sample (z minimum); the flight before keeps the
+  // samples up to two before the contact. 002 is struck at sample 24; the
+  // stroke's neighbours are dropped.
+  EXPECT_EQ(obs.flights[0].points.size(), 27u);
+  EXPECT_EQ(obs.flights[1].points.size(), 23u);
+  for (const FlightObservations& f : obs.flights) {
+    EXPECT_EQ(f.object, "table_tennis");
+    EXPECT_DOUBLE_EQ(f.points.front().t, 0.0);
+    EXPECT_EQ(f.scenario.launch.spin_frame, SpinFrame::kWorld);
+    EXPECT_NEAR(f.scenario.body.mass, 0.0027, 1e-12);
+    EXPECT_TRUE(f.priors.empty());
+  }
+  // Spin fixed to index.csv's vector; launch guess from the first samples.
+  EXPECT_NEAR(obs.flights[0].scenario.launch.spin.y(), -150.0, 1e-9);
+  EXPECT_NEAR(obs.flights[0].scenario.launch.speed, 8.0, 0.3);
+  EXPECT_NEAR(obs.flights[0].scenario.launch.heading, -std::numbers::pi / 2, 0.05);
+  // Noise estimated without a model: the excerpt has 1-2 mm plus rounding.
+  const double sigma = obs.flights[0].points[0].sigma;
+  EXPECT_GT(sigma, 0.0008);
+  EXPECT_LT(sigma, 0.003);
+}
+
+TEST(SpinDoeImport, AllSegmentsGiveLaterOnesFreeSpinWithPrior) {
+  SpinDoeImportOptions o;
+  o.segments = "all";
+  const Observations obs = Parse(ImportSpinDoe(Layout("spindoe"), o));
+  ASSERT_EQ(obs.flights.size(), 4u);
+  EXPECT_EQ(obs.flights[1].name, "spindoe_000_b1");
+  EXPECT_EQ(obs.flights[1].priors.size(), 3u);
+  EXPECT_TRUE(obs.flights[0].priors.empty());
+  o.segments = "first";
+  o.spin = "prior";
+  const Observations p = Parse(ImportSpinDoe(Layout("spindoe"), o));
+  ASSERT_EQ(p.flights[0].priors.count("spin_y"), 1u);
+  EXPECT_NEAR(p.flights[0].priors.at("spin_y").mean, -150.0, 1e-9);
+  // sigma = 10% |w| + 5 rad/s
+  const double w = std::sqrt(10.0 * 10 + 150.0 * 150 + 80.0 * 80);
+  EXPECT_NEAR(p.flights[0].priors.at("spin_y").sigma, 0.1 * w + 5.0, 1e-9);
+  o.max_spin = 1000.0;
+  EXPECT_EQ(Parse(ImportSpinDoe(Layout("spindoe"), o)).flights.size(), 3u);
+}
+
+TEST(SpinDoeImport, BadInputNamesTheFileAndLine) {
+  const std::string dir = testing::TempDir("spindoe_bad");
+  ExpectInputError([&] { ImportSpinDoe(dir + "/nothing", {}); }, "not a folder");
+  ExpectInputError([&] { ImportSpinDoe(dir, {}); }, "index.csv");
+  std::ofstream(dir + "/index.csv") << "traj_file,x_spin,y_spin\n0,1,2\n";
+  ExpectInputError([&] { ImportSpinDoe(dir, {}); }, "no column 'z_spin'");
+  std::ofstream(dir + "/index.csv") << "traj_file,x_spin,y_spin,z_spin\n0,1,2,3\n";
+  ExpectInputError([&] { ImportSpinDoe(dir, {}); }, "000.csv' does not exist");
+  std::ofstream(dir + "/index.csv") << "traj_file,x_spin,y_spin,z_spin\n0,1,nan,3\n";
+  ExpectInputError([&] { ImportSpinDoe(dir, {}); }, "index.csv:2: column 'y_spin'");
+  std::ofstream(dir + "/index.csv") << "traj_file,x_spin,y_spin,z_spin\n0,1,2,3\n";
+  std::ofstream(dir + "/000.csv") << "0.000;0;1;0.3\n0.007;0;0.9;abc\n";
+  ExpectInputError([&] { ImportSpinDoe(dir, {}); }, "000.csv:2: column 4");
+  std::ofstream(dir + "/000.csv") << "0.010;0;1;0.3\n0.007;0;0.9;0.3\n";
+  ExpectInputError([&] { ImportSpinDoe(dir, {}); }, "time goes backwards");
+  std::ofstream(dir + "/000.csv") << "0.000;0;1;0.3\n0.007;0;0.9;0.3\n";
+  ExpectInputError([&] { ImportSpinDoe(dir, {}); }, "no usable trajectory segment");
+  SpinDoeImportOptions o;
+  o.spin = "loose";
+  ExpectInputError([&] { ImportSpinDoe(Layout("spindoe"), o); }, "--spin loose");
+  fs::remove_all(dir);
+}
+
+// A flight made by the simulator, written in SpinDOE's layout (t; x; y; z,
+// index.csv spin), imported and fitted: the coefficients come back. This is
+// the check on the reader's frames, units and time origin.
+TEST(SpinDoeImport, ImportedSimulatedFlightsGiveBackTheirCoefficients) {
+  const std::string dir = testing::TempDir("spindoe_sim");
+  const double cd = 0.12, cm = 0.02;
+  const Eigen::Vector3d spins[2] = {{20.0, -180.0, 90.0}, {-150.0, 40.0, 60.0}};
+  std::ofstream index(dir + "/index.csv");
+  index << "traj_file,x_spin,y_spin,z_spin\n";
+  for (int k = 0; k < 2; ++k) {
+    nlohmann::json sj = {
+        {"format", "aerofit.scenario/1"},
+        {"name", "sim"},
+        {"body", {{"kind", "sphere"}, {"radius", 0.02}, {"mass", 0.0027},
+                  {"inertia", {7.2e-7, 7.2e-7, 7.2e-7}}, {"n_lat", 16}, {"n_lon", 24}}},
+        {"coefficients", {{"cd", cd}, {"cm", cm}}},
+        {"launch", {{"speed", 8.0 + k}, {"pitch_deg", 5.0 - 4 * k}, {"heading_deg", -90.0 + 3 * k},
+                    {"height", 0.3}, {"x0", 0.01}, {"y0", 1.2},
+                    {"spin", {spins[k].x(), spins[k].y(), spins[k].z()}},
+                    {"spin_frame", "world"}}},
+        {"air", {{"rho", 1.2}}},
+        {"event", {{"kind", "none"}, {"max_time", 0.3}}},
+    };
+    Scenario s = testing::ScenarioFromJson(sj.dump());
+    for (int i = 0; i < 40; ++i) s.sample_times.push_back(0.007 * i);
+    const FlightResult<double> fr = RunScenario(s);
+    char name[16];
+    std::snprintf(name, sizeof name, "%03d.csv", k);
+    std::ofstream f(dir + "/" + name);
+    for (const auto& smp : fr.samples) {
+      // The file's clock starts at 0.1 s: the reader's time origin is the
+      // first sample.
+      char line[160];
+      std::snprintf(line, sizeof line, "%.6f;%.9f;%.9f;%.9f\n", smp.t + 0.1, smp.p_W.x(),
+                    smp.p_W.y(), smp.p_W.z());
+      f << line;
+    }
+    index << k << "," << spins[k].x() << "," << spins[k].y() << "," << spins[k].z() << "\n";
+  }
+  index.close();
+  SpinDoeImportOptions o;
+  o.sigma = 0.001;
+  const Observations obs = Parse(ImportSpinDoe(dir, o));
+  ASSERT_EQ(obs.flights.size(), 2u);
+  FitSettings settings;
+  settings.free = {"cd", "cm"};
+  const FitResult r = FitObservations({obs}, settings);
+  ASSERT_TRUE(r.converged) << r.termination;
+  EXPECT_NEAR(r.coefficients.at("surface")[0], cd, 1e-5 * cd);
+  EXPECT_NEAR(r.coefficients.at("surface")[2], cm, 1e-5 * cm);
+  fs::remove_all(dir);
+}
+
+// --- Statcast ------------------------------------------------------------
+
+TEST(StatcastImport, NineParameterFitBecomesMetricWorldPoints) {
+  const ImportedObservations r = ImportStatcast(Layout("statcast_excerpt.csv"), {});
+  const Observations obs = Parse(r);
+  ASSERT_EQ(obs.flights.size(), 3u);  // the row without vx0 is skipped
+  EXPECT_TRUE(NotesContain(r, "1 rows with missing values skipped"));
+  const FlightObservations& ff = obs.flights[0];
+  EXPECT_EQ(ff.name, "pitch_776001_3_1");
+  EXPECT_EQ(ff.object, "baseball");
+  ASSERT_EQ(ff.points.size(), 12u);
+  constexpr double kFt = 0.3048;
+  // First point at y = 50 ft, last at the front of the plate, where the
+  // export says the pitch crossed (plate_x, plate_z).
+  EXPECT_NEAR(ff.points.front().position.y(), 50.0 * kFt, 1e-9);
+  EXPECT_NEAR(ff.points.back().position.y(), 17.0 / 12.0 * kFt, 1e-9);
+  EXPECT_NEAR(ff.points.back().position.x(), 0.31 * kFt, 1e-9);
+  EXPECT_NEAR(ff.points.back().position.z(), 2.45 * kFt, 1e-9);
+  EXPECT_NEAR(ff.scenario.launch.speed,
+              std::sqrt(5.12 * 5.12 + 142.7 * 142.7 + 5.31 * 5.31) * kFt, 1e-9);
+  // 2410 rpm about the 210 deg axis: w = |w| (cos a, 0, sin a).
+  const double w = 2410 * 2 * std::numbers::pi / 60;
+  const double a = 210 * std::numbers::pi / 180;
+  EXPECT_NEAR(ff.scenario.launch.spin.x(), w * std::cos(a), 1e-9);
+  EXPECT_NEAR(ff.scenario.launch.spin.z(), w * std::sin(a), 1e-9);
+  // 180 deg is pure backspin: w along -x, so w x v (v along -y) points up.
+  const FlightObservations& back = obs.flights[2];
+  const Eigen::Vector3d m = back.scenario.launch.spin.cross(Eigen::Vector3d(0, -1, 0));
+  EXPECT_GT(m.z(), 0.99 * m.norm());
+  StatcastImportOptions o;
+  o.pitch_types = {"SL"};
+  EXPECT_EQ(Parse(ImportStatcast(Layout("statcast_excerpt.csv"), o)).flights.size(), 1u);
+  o.pitch_types = {"KN"};
+  ExpectInputError([&] { ImportStatcast(Layout("statcast_excerpt.csv"), o); }, "no usable pitch");
+}
+
+TEST(StatcastImport, MissingColumnNamesIt) {
+  const std::string dir = testing::TempDir("statcast_bad");
+  std::ofstream(dir + "/p.csv") << "pitch_type,vx0\nFF,1\n";
+  ExpectInputError([&] { ImportStatcast(dir + "/p.csv", {}); }, "no column 'game_date'");
+  ExpectInputError([&] { ImportStatcast(dir + "/none.csv", {}); }, "cannot read");
+  std::ofstream(dir + "/empty.csv") << "";
+  ExpectInputError([&] { ImportStatcast(dir + "/empty.csv", {}); }, "no data rows");
+  fs::remove_all(dir);
+}
+
+// --- OSP Tracker ---------------------------------------------------------
+
+TEST(TrackerImport, ColumnsInAnyOrderYIsUpAndOnlyTheFreeFallIsKept) {
+  const ImportedObservations r = ImportTracker(Layout("tracker"), {});
+  const Observations obs = Parse(r);
+  ASSERT_EQ(obs.flights.size(), 2u);
+  const FlightObservations& red = obs.flights[0];
+  const FlightObservations& white = obs.flights[1];
+  EXPECT_EQ(red.object, "red_foam");
+  EXPECT_EQ(white.object, "white_pingpong");
+  EXPECT_NEAR(white.scenario.body.mass, 0.0028, 1e-12);
+  // white_ball.tsv is `t y x`: y (up) goes to z (the first sample is the
+  // centre of the roll correction, so it stays where it was).
+  EXPECT_NEAR(white.points[0].position.z(), 1.0292030386852935, 1e-12);
+  EXPECT_NEAR(white.points[0].position.x(), 0.00036693008355912247, 1e-12);
+  // After the roll correction the drop is vertical: the last sample lies
+  // below the first within the noise (2 mm).
+  EXPECT_NEAR(white.points.back().position.x(), white.points[0].position.x(), 0.006);
+  EXPECT_EQ(white.points.size(), 14u);
+  // red_ball.tsv: 2 samples held before the release, 2 of the bounce.
+  EXPECT_EQ(red.points.size(), 15u);
+  EXPECT_TRUE(NotesContain(r, "2 samples at rest before the release"));
+  for (const FlightObservations& f : obs.flights) {
+    EXPECT_DOUBLE_EQ(f.points.front().t, 0.0);
+    // Let go from rest at a free time: height, x0 and t0 free, speed 0.
+    EXPECT_EQ(f.free_launch, (std::vector<std::string>{"height", "x0", "t0"}));
+    EXPECT_EQ(f.scenario.launch.speed, 0.0);
+  }
+}
+
+TEST(TrackerImport, UnknownBallNeedsMassAndRadius) {
+  const std::string dir = testing::TempDir("tracker_bad");
+  std::ofstream(dir + "/green.tsv") << "t\tx\ty\n0\t0\t1\n0.03\t0\t0.99\n0.07\t0\t0.97\n"
+                                       "0.1\t0\t0.95\n0.13\t0\t0.9\n0.17\t0\t0.85\n0.2\t0\t0.8\n";
+  ExpectInputError([&] { ImportTracker(dir + "/green.tsv", {}); }, "--mass and --radius");
+  TrackerImportOptions o;
+  o.mass = 0.01;
+  o.radius = 0.02;
+  const Observations obs = Parse(ImportTracker(dir + "/green.tsv", o));
+  EXPECT_EQ(obs.flights[0].object, "green");
+  std::ofstream(dir + "/bad.tsv") << "t\tx\nz\t1\n";
+  ExpectInputError([&] { ImportTracker(dir + "/bad.tsv", o); }, "no column 'y'");
+  std::ofstream(dir + "/bad.tsv") << "t\tx\ty\n0\t0\t1\n0\t0\t1\n";
+  ExpectInputError([&] { ImportTracker(dir + "/bad.tsv", o); }, "bad.tsv:3: times must increase");
+  ExpectInputError([&] { ImportTracker(dir + "/missing", o); }, "no such file");
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace aerofit

@@ -1,0 +1,183 @@
+// Fits on the real measurements in ../shared/datasets/real (none of them
+// made by us; they are read in place, never copied). Skipped with a message
+// when the folder is absent, as in a user's clone. Subsets keep the suite
+// fast; tools/real_data.sh runs the whole sets (docs/REAL_DATA.md).
+//
+// Each fit must converge, leave residuals within a stated factor of the
+// measurement noise (estimated without a flight model, or the stated
+// tracking precision), and give coefficients within physical bounds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "aerofit/fit/fit_problem.h"
+#include "aerofit/fit/invariance.h"
+#include "aerofit/fit/measurement_import.h"
+#include "aerofit/fit/observations.h"
+#include "test_util.h"
+
+namespace aerofit {
+namespace {
+
+class RealData : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = testing::RealDataDir();
+    if (dir_.empty()) {
+      GTEST_SKIP() << "../shared/datasets/real is absent (a user's clone has none): "
+                      "real-data fits skipped";
+    }
+  }
+  std::string dir_;
+};
+
+Observations Parse(const ImportedObservations& r, const std::string& name) {
+  return ParseObservations(r.observations, name, "");
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? std::nan("") : v[v.size() / 2];
+}
+
+std::vector<double> PointRms(const FitResult& r) {
+  std::vector<double> out;
+  for (const FlightFitResiduals& f : r.flight_residuals) out.push_back(f.rms_points_m);
+  return out;
+}
+
+// Classical frontal-area drag coefficient of a sphere from the elemental
+// one: the whole surface sees the flow, 4 pi r^2 / (pi r^2) = 4.
+double ClassicalCd(double elemental_cd) { return 4.0 * elemental_cd; }
+
+TEST_F(RealData, DroppedBallsGiveEachItsDrag) {
+  const Observations obs =
+      Parse(ImportTracker(dir_ + "/ball_drop_tracker", {}), "drops.json");
+  ASSERT_EQ(obs.flights.size(), 3u);
+  const double sigma = obs.flights[0].points[0].sigma;
+  FitSettings s;
+  s.free = {"cd"};
+  s.sharing = CoefficientSharing::kObject;
+  const FitResult r = FitObservations({obs}, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  ASSERT_TRUE(r.identifiable);
+  // y is 0 by construction, so the RMS over x and z is sqrt(3/2) times the
+  // RMS over all three coordinates.
+  for (const FlightFitResiduals& f : r.flight_residuals) {
+    EXPECT_LT(std::sqrt(1.5) * f.rms_points_m, 2.0 * sigma) << f.name;
+  }
+  const double white = ClassicalCd(r.coefficients.at("white_pingpong")[0]);
+  const double red = ClassicalCd(r.coefficients.at("red_foam")[0]);
+  const double black = r.coefficients.at("black_rubber")[0];
+  // A ping-pong ball: CD about 0.4-0.5 (within its sigma of ~0.08).
+  EXPECT_GT(white, 0.25);
+  EXPECT_LT(white, 0.75);
+  // The foam ball is not round; drag dominated: plausibly 0.4-2.
+  EXPECT_GT(red, 0.4);
+  EXPECT_LT(red, 2.0);
+  // The rubber ball hardly feels drag over 1 m: a bounded, uncertain value.
+  EXPECT_GE(black, 0.0);
+  EXPECT_LT(black, 1.0);
+  EXPECT_GT(r.coefficient_sigmas.at("black_rubber")[0], 0.05);
+}
+
+TEST_F(RealData, TableTennisSharesDragAndMagnusAcrossFlights) {
+  SpinDoeImportOptions o;
+  o.max_flights = 25;
+  const Observations obs =
+      Parse(ImportSpinDoe(dir_ + "/spindoe_table_tennis_trajectories", o), "spindoe.json");
+  ASSERT_EQ(obs.flights.size(), 25u);
+  const double sigma = obs.flights[0].points[0].sigma;
+  EXPECT_GT(sigma, 0.0005);
+  EXPECT_LT(sigma, 0.005);
+  FitSettings s;
+  s.free = {"cd", "cm"};
+  std::map<std::string, FitResult> by_law;
+  for (MagnusLaw law : {MagnusLaw::kPaper, MagnusLaw::kLinear}) {
+    s.magnus_law = law;
+    const FitResult r = FitObservations({obs}, s);
+    ASSERT_TRUE(r.converged) << r.termination;
+    ASSERT_TRUE(r.identifiable);
+    // Median flight within 2x the model-free noise; the worst within 6x
+    // (the spin measurement's own error, docs/REAL_DATA.md).
+    const std::vector<double> rms = PointRms(r);
+    EXPECT_LT(Median(rms), 2.0 * sigma);
+    EXPECT_LT(*std::max_element(rms.begin(), rms.end()), 6.0 * sigma);
+    // A table-tennis ball's CD is about 0.4-0.5.
+    const double cd = ClassicalCd(r.coefficients.at("surface")[0]);
+    EXPECT_GT(cd, 0.35);
+    EXPECT_LT(cd, 0.65);
+    by_law[MagnusLawName(law)] = r;
+  }
+  // The laws agree at spin ratio S = 1; these balls fly at S ~ 0.2-0.6, so
+  // the linear law's cm must be larger than the paper's, by 1/S.
+  const double cm_paper = by_law["paper"].coefficients.at("surface")[2];
+  const double cm_linear = by_law["linear"].coefficients.at("surface")[2];
+  EXPECT_GT(cm_paper, 0.005);
+  EXPECT_LT(cm_paper, 0.06);
+  EXPECT_GT(cm_linear / cm_paper, 1.2);
+  EXPECT_LT(cm_linear / cm_paper, 6.0);
+  // Same data, same number of parameters: AIC and BIC differ by chi2 alone.
+  EXPECT_NEAR(by_law["paper"].aic - by_law["linear"].aic,
+              by_law["paper"].chi2 - by_law["linear"].chi2, 1e-6);
+}
+
+TEST_F(RealData, FastballsGiveABaseballsDragAndMagnus) {
+  StatcastImportOptions o;
+  o.pitch_types = {"FF"};
+  o.max_pitches = 25;
+  const Observations obs =
+      Parse(ImportStatcast(dir_ + "/statcast_ohtani_2025_pitches.csv", o), "pitches.json");
+  ASSERT_EQ(obs.flights.size(), 25u);
+  FitSettings s;
+  s.free = {"cd", "cm"};
+  const FitResult r = FitObservations({obs}, s);
+  ASSERT_TRUE(r.converged) << r.termination;
+  // Within the stated tracking precision (12.7 mm) for every pitch.
+  for (double rms : PointRms(r)) EXPECT_LT(rms, o.sigma);
+  // A baseball's CD is about 0.3-0.35 at pitch speeds.
+  const double cd = ClassicalCd(r.coefficients.at("surface")[0]);
+  EXPECT_GT(cd, 0.25);
+  EXPECT_LT(cd, 0.45);
+  // A four-seamer's lift coefficient is about 0.15-0.25: cm = CL / 8.
+  const double cm = r.coefficients.at("surface")[2];
+  EXPECT_GT(8 * cm, 0.08);
+  EXPECT_LT(8 * cm, 0.35);
+}
+
+TEST_F(RealData, InvarianceAcrossRealAndPaperBallsGivesAVerdict) {
+  SpinDoeImportOptions so;
+  so.max_flights = 10;
+  StatcastImportOptions bo;
+  bo.pitch_types = {"FF"};
+  bo.max_pitches = 10;
+  std::vector<Observations> all = {
+      Parse(ImportSpinDoe(dir_ + "/spindoe_table_tennis_trajectories", so), "spindoe.json"),
+      Parse(ImportStatcast(dir_ + "/statcast_ohtani_2025_pitches.csv", bo), "pitches.json"),
+      Parse(ImportTracker(dir_ + "/ball_drop_tracker", {}), "drops.json"),
+      LoadObservations(testing::PaperDir() + "/observations/balls.json")};
+  FitSettings s;
+  s.free = {"cd", "cm"};
+  const InvarianceResult r = TestInvariance(all, s);
+  ASSERT_EQ(r.objects.size(), 8u);  // table tennis, baseball, 3 drops, rugby, tennis, soccer
+  for (const ObjectEstimate& e : r.objects) {
+    if (e.object == "white_pingpong" || e.object == "red_foam" || e.object == "black_rubber") {
+      // The drops: no spin, so cm is fixed and only cd enters the tests.
+      ASSERT_EQ(e.names, std::vector<std::string>{"cd"}) << e.object;
+    }
+  }
+  ASSERT_TRUE(r.wald.available);
+  ASSERT_TRUE(r.likelihood_ratio.available);
+  EXPECT_GE(r.wald.p_value, 0.0);
+  EXPECT_LE(r.wald.p_value, 1.0);
+  EXPECT_FALSE(r.verdict.empty());
+  // Table tennis, baseball and the dropped ping-pong ball determine cd well
+  // enough to take part in the Wald test.
+  for (const char* o : {"table_tennis", "baseball", "white_pingpong"}) {
+    EXPECT_NE(std::find(r.wald.objects.begin(), r.wald.objects.end(), o), r.wald.objects.end()) << o;
+  }
+}
+
+}  // namespace
+}  // namespace aerofit

@@ -1,0 +1,126 @@
+// aerofit import spindoe|statcast|tracker PATH [--out observations.json]
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "aerofit/core/atomic_file.h"
+#include "aerofit/core/error.h"
+#include "aerofit/fit/measurement_import.h"
+#include "command.h"
+
+namespace aerofit::cli {
+namespace {
+
+struct ImportOptions {
+  std::string kind, path, out = "-";
+  SpinDoeImportOptions spindoe;
+  StatcastImportOptions statcast;
+  TrackerImportOptions tracker;
+  std::string pitch_types;
+  double mass = 0.0, radius = 0.0, sigma = 0.0;
+  double rho = 0.0;
+  int n_lat = 0, n_lon = 0;
+  std::string magnus_law;
+  int max_flights = 0;
+};
+
+void ApplyBall(const ImportOptions& o, BallImportOptions* b) {
+  if (o.rho != 0.0) {
+    if (!(o.rho > 0.0 && o.rho < 100.0)) throw InputError("--rho: expected 0 < rho < 100 kg/m^3");
+    b->rho = o.rho;
+  }
+  if (o.n_lat != 0 || o.n_lon != 0) {
+    if (o.n_lat < 2 || o.n_lon < 3 || o.n_lat > 400 || o.n_lon > 400) {
+      throw InputError("--n-lat/--n-lon: expected 2..400 and 3..400");
+    }
+    b->n_lat = o.n_lat;
+    b->n_lon = o.n_lon;
+  }
+  if (!o.magnus_law.empty()) {
+    if (o.magnus_law != "paper" && o.magnus_law != "linear") {
+      throw InputError("--magnus-law " + o.magnus_law + ": expected paper or linear");
+    }
+    b->magnus_law = o.magnus_law;
+  }
+}
+
+int RunImport(ImportOptions& o) {
+  if (o.mass < 0 || o.radius < 0 || o.sigma < 0) {
+    throw InputError("--mass, --radius and --sigma must be positive");
+  }
+  if (o.max_flights < 0) throw InputError("--max-flights: expected a count >= 0");
+  ImportedObservations r;
+  if (o.kind == "spindoe") {
+    ApplyBall(o, &o.spindoe.ball);
+    if (o.mass > 0) o.spindoe.mass = o.mass;
+    if (o.radius > 0) o.spindoe.radius = o.radius;
+    o.spindoe.sigma = o.sigma;
+    o.spindoe.max_flights = o.max_flights;
+    if (!(o.spindoe.max_spin > 0)) throw InputError("--max-spin: expected > 0 rad/s");
+    r = ImportSpinDoe(o.path, o.spindoe);
+  } else if (o.kind == "statcast") {
+    ApplyBall(o, &o.statcast.ball);
+    if (o.mass > 0) o.statcast.mass = o.mass;
+    if (o.radius > 0) o.statcast.radius = o.radius;
+    if (o.sigma > 0) o.statcast.sigma = o.sigma;
+    o.statcast.max_pitches = o.max_flights;
+    std::stringstream ss(o.pitch_types);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      if (!item.empty()) o.statcast.pitch_types.push_back(item);
+    }
+    r = ImportStatcast(o.path, o.statcast);
+  } else if (o.kind == "tracker") {
+    ApplyBall(o, &o.tracker.ball);
+    if (o.mass > 0) o.tracker.mass = o.mass;
+    if (o.radius > 0) o.tracker.radius = o.radius;
+    o.tracker.sigma = o.sigma;
+    r = ImportTracker(o.path, o.tracker);
+  } else {
+    throw InputError("import " + o.kind + ": expected spindoe, statcast or tracker");
+  }
+  std::cerr << "aerofit import " << o.kind << ": " << r.flights << " flights, " << r.points
+            << " points\n";
+  for (const std::string& n : r.notes) std::cerr << "  " << n << "\n";
+  WriteFileAtomically(o.out, r.observations.dump(1) + "\n");
+  return 0;
+}
+
+const bool registered = RegisterCommand(
+    {"import", 80, [](CLI::App& app) -> std::function<int()> {
+       auto o = std::make_shared<ImportOptions>();
+       CLI::App* sub = app.add_subcommand(
+           "import", "Turn real measurements into observations (SpinDOE, Statcast, OSP Tracker)");
+       sub->footer(
+           "Examples:\n"
+           "  aerofit import tracker ../shared/datasets/real/ball_drop_tracker --out drops.json\n"
+           "  aerofit import spindoe ../shared/datasets/real/spindoe_table_tennis_trajectories "
+           "--max-flights 20 --out spindoe.json\n"
+           "  aerofit import statcast ../shared/datasets/real/statcast_ohtani_2025_pitches.csv "
+           "--pitch-types FF --max-flights 30 --out pitches.json\n"
+           "Then: aerofit fit drops.json --free cd --per-object --out drops_fit.json\n"
+           "What each reader assumes (ball sizes, air, noise, spin) is written into the\n"
+           "file's notes and explained in docs/REAL_DATA.md.");
+       sub->add_option("kind", o->kind, "spindoe, statcast or tracker")->required();
+       sub->add_option("path", o->path, "The data: SpinDOE folder, Statcast CSV, Tracker table or folder")
+           ->required();
+       sub->add_option("--out", o->out, "Observations JSON (- for stdout)");
+       sub->add_option("--max-flights", o->max_flights, "Keep only the first N flights (0: all)");
+       sub->add_option("--sigma", o->sigma, "Point sigma [m] (default: estimated, or 0.0127 for Statcast)");
+       sub->add_option("--mass", o->mass, "Ball mass [kg] (default: per reader)");
+       sub->add_option("--radius", o->radius, "Ball radius [m] (default: per reader)");
+       sub->add_option("--rho", o->rho, "Air density [kg/m^3] (default 1.2)");
+       sub->add_option("--n-lat", o->n_lat, "Sphere patches in latitude (default 16)");
+       sub->add_option("--n-lon", o->n_lon, "Sphere patches in longitude (default 24)");
+       sub->add_option("--magnus-law", o->magnus_law, "paper (default) or linear");
+       sub->add_option("--spin", o->spindoe.spin, "spindoe: fixed (default) or prior");
+       sub->add_option("--segments", o->spindoe.segments, "spindoe: first (default) or all");
+       sub->add_option("--max-spin", o->spindoe.max_spin, "spindoe: suspect above this |w| [rad/s] (600)");
+       sub->add_option("--pitch-types", o->pitch_types, "statcast: e.g. FF,SI (default: all)");
+       sub->add_option("--points", o->statcast.points, "statcast: points per pitch (12)");
+       sub->add_option("--object", o->tracker.object, "tracker: object name (default from the file)");
+       return [o] { return RunImport(*o); };
+     }});
+
+}  // namespace
+}  // namespace aerofit::cli
