@@ -1,0 +1,79 @@
+// `aerofit import spindoe|statcast|tracker`: the readers through the command
+// line, on the excerpts of tests/data/real_layout; then `aerofit fit` on
+// what they wrote; bad input exits 2 and writes nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "test_util.h"
+#include "cli_util.h"
+
+namespace aerofit::testing {
+namespace {
+
+std::string Layout(const std::string& name) {
+  return std::string(AEROFIT_TEST_DATA_DIR) + "/real_layout/" + name;
+}
+
+TEST(ImportCli, EachReaderWritesObservationsThatFitReads) {
+  const std::string dir = TempDir("import_cli");
+  struct Case {
+    std::string kind, path, free;
+  };
+  for (const Case& c : {Case{"spindoe", Layout("spindoe"), "cd,cm"},
+                        Case{"statcast", Layout("statcast_excerpt.csv"), "cd,cm"},
+                        Case{"tracker", Layout("tracker"), "cd"}}) {
+    const std::string obs = dir + "/" + c.kind + ".json";
+    const RunResult r = RunAerofit("import " + c.kind + " '" + c.path + "' --out '" + obs + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("flights"), std::string::npos) << r.output;
+    const nlohmann::json j = nlohmann::json::parse(ReadText(obs));
+    EXPECT_EQ(j["format"], "aerofit.observations/1");
+    EXPECT_FALSE(j["notes"].empty());
+    const std::string fit = dir + "/" + c.kind + "_fit.json";
+    const RunResult f = RunAerofit("fit '" + obs + "' --free " + c.free +
+                                   (c.kind == "tracker" ? " --per-object" : "") + " --out '" +
+                                   fit + "'");
+    EXPECT_EQ(f.exit_code, 0) << c.kind << "\n" << f.output;
+    EXPECT_TRUE(std::filesystem::exists(fit)) << c.kind;
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ImportCli, BadInputExitsTwoAndWritesNothing) {
+  const std::string dir = TempDir("import_cli_bad");
+  WriteText(dir + "/bad.csv", "pitch_type,vx0\nFF,1\n");
+  const char* cases[] = {
+      "import curling x",                                   // unknown kind
+      "import spindoe /nonexistent/folder",                 // missing folder
+      "import statcast BAD",                                // missing file
+      "import statcast bad.csv",                            // missing column
+      "import tracker /nonexistent.tsv",                    // missing table
+      "import spindoe SPINDOE --spin loose",                // bad option value
+      "import spindoe SPINDOE --max-spin -1",               // bad number
+      "import tracker TRACKER --rho -1",                    // bad density
+      "import statcast STATCAST --points 2",                // too few points
+  };
+  for (std::string c : cases) {
+    for (const auto& [key, value] : {std::pair<std::string, std::string>{"SPINDOE", Layout("spindoe")},
+                                     {"STATCAST", Layout("statcast_excerpt.csv")},
+                                     {"TRACKER", Layout("tracker")}}) {
+      const auto at = c.find(key);
+      if (at != std::string::npos) c.replace(at, key.size(), "'" + value + "'");
+    }
+    const int before = CountFiles(dir);
+    const RunResult r = RunAerofit(c + " --out obs.json", dir);
+    EXPECT_EQ(r.exit_code, 2) << c << "\n" << r.output;
+    EXPECT_FALSE(r.output.empty()) << c;
+    EXPECT_EQ(CountFiles(dir), before) << c << ": something was written";
+  }
+  // The message names the file and the column.
+  const RunResult r = RunAerofit("import statcast bad.csv --out obs.json", dir);
+  EXPECT_NE(r.output.find("bad.csv"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("game_date"), std::string::npos) << r.output;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace aerofit::testing

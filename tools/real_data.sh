@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Fits on the real measurements in ../shared/datasets/real (or the folder
+# given as $1): imports them, fits the table-tennis (SpinDOE), baseball
+# (Statcast) and dropped-ball (OSP Tracker) data, compares the two Magnus
+# laws, and tests cross-object invariance with the paper's balls. Outputs in
+# build/real_data/ (JSON, PNG, summary.md); docs/REAL_DATA.md explains them.
+# Takes about 5-10 minutes on one core (the full Statcast fit is the longest).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+REAL="${1:-../shared/datasets/real}"
+if [ ! -d "$REAL" ]; then
+  echo "real_data.sh: $REAL is absent (the real measurements are not shipped)" >&2
+  exit 2
+fi
+bash tools/setup.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build build -j"$(nproc)" --target aerofit
+A=./build/tools/aerofit
+OUT=build/real_data
+mkdir -p "$OUT"
+run() { echo "+ $*" >&2; "$@"; }
+
+# Dropped balls: each its own cd.
+run $A import tracker "$REAL/ball_drop_tracker" --out "$OUT/drops.json"
+run $A fit "$OUT/drops.json" --free cd --per-object --out "$OUT/drops_fit.json" 2> "$OUT/drops_fit.txt"
+
+# Table tennis: spin fixed to the measured vector, both Magnus laws.
+run $A import spindoe "$REAL/spindoe_table_tennis_trajectories" --out "$OUT/table_tennis.json"
+for law in paper linear; do
+  run $A fit "$OUT/table_tennis.json" --free cd,cm --magnus-law $law \
+    --out "$OUT/table_tennis_$law.json" 2> "$OUT/table_tennis_$law.txt"
+done
+# Spin free with a prior at the measured vector (60 flights: with all 206 the
+# solver needs more than 200 iterations, docs/REAL_DATA.md).
+run $A import spindoe "$REAL/spindoe_table_tennis_trajectories" --spin prior --max-flights 60 \
+  --out "$OUT/table_tennis_prior.json"
+for law in paper linear; do
+  run $A fit "$OUT/table_tennis_prior.json" --free cd,cm --magnus-law $law \
+    --out "$OUT/table_tennis_prior_$law.json" 2> "$OUT/table_tennis_prior_$law.txt" || true
+done
+
+# Baseball: four-seam fastballs (the most active spin), and all pitches.
+run $A import statcast "$REAL/statcast_ohtani_2025_pitches.csv" --pitch-types FF \
+  --out "$OUT/fastballs.json"
+run $A fit "$OUT/fastballs.json" --free cd,cm --out "$OUT/fastballs_fit.json" 2> "$OUT/fastballs_fit.txt"
+run $A import statcast "$REAL/statcast_ohtani_2025_pitches.csv" --out "$OUT/pitches.json"
+run $A fit "$OUT/pitches.json" --free cd,cm --out "$OUT/pitches_fit.json" 2> "$OUT/pitches_fit.txt"
+
+# The verdict: one set of surface coefficients for every ball?
+run $A invariance "$OUT/table_tennis.json" "$OUT/fastballs.json" "$OUT/drops.json" \
+  datasets/paper/observations/balls.json --free cd,cm \
+  --out "$OUT/invariance.json" --plot "$OUT/invariance.png" 2> "$OUT/invariance.txt"
+
+if command -v python3 > /dev/null; then
+  python3 tools/scripts/real_data_summary.py "$OUT" > "$OUT/summary.md"
+  echo "real_data.sh: results in $OUT (summary: $OUT/summary.md)" >&2
+else
+  echo "real_data.sh: results in $OUT (python3 is absent: no summary.md)" >&2
+fi
