@@ -92,13 +92,13 @@ const bool registered = RegisterCommand(
        CLI::App* sub = app.add_subcommand(
            "import", "Turn real measurements into observations (SpinDOE, Statcast, OSP Tracker)");
        sub->footer(
-           "Examples:\n"
-           "  aerofit import tracker ../shared/datasets/real/ball_drop_tracker --out drops.json\n"
-           "  aerofit import spindoe ../shared/datasets/real/spindoe_table_tennis_trajectories "
-           "--max-flights 20 --out spindoe.json\n"
-           "  aerofit import statcast ../shared/datasets/real/statcast_ohtani_2025_pitches.csv "
-           "--pitch-types FF --max-flights 30 --out pitches.json\n"
-           "Then: aerofit fit drops.json --free cd --per-object --out drops_fit.json\n"
+           "Examples (on the excerpts shipped for the tests; the real files are in\n"
+           "../shared/datasets/real when you have them):\n"
+           "  aerofit import tracker tests/data/real_layout/tracker --out /tmp/drops.json\n"
+           "  aerofit import spindoe tests/data/real_layout/spindoe --spin prior --out /tmp/spindoe.json\n"
+           "  aerofit import statcast tests/data/real_layout/statcast_excerpt.csv --pitch-types FF "
+           "--out /tmp/pitches.json\n"
+           "Then: aerofit fit /tmp/drops.json --free cd --per-object --out /tmp/drops_fit.json\n"
            "What each reader assumes (ball sizes, air, noise, spin) is written into the\n"
            "file's notes and explained in docs/REAL_DATA.md.");
        sub->add_option("kind", o->kind, "spindoe, statcast or tracker")->required();
