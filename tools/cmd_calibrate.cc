@@ -138,11 +138,13 @@ const bool registered = RegisterCommand(
            "calibrate", "Calibrate a camera: chessboard intrinsics, pose from points, or a "
                         "flight-plane model");
        sub->footer(
-           "Examples:\n"
+           "Examples (the pose of a camera from surveyed points in its view):\n"
+           "  aerofit calibrate --points vision/examples/side_points.json --intrinsics "
+           "vision/examples/side_camera.json --out camera.json\n"
+           "  aerofit calibrate --plane vision/examples/side_points.json --size 1280x720 "
+           "--distance 10 --out camera.json\n"
+           "With your own chessboard images (9x6 inner corners, 25 mm squares):\n"
            "  aerofit calibrate board_images/ --board 9x6 --square 0.025 --out intrinsics.json\n"
-           "  aerofit calibrate --points pose_points.json --intrinsics intrinsics.json --out "
-           "camera.json\n"
-           "  aerofit calibrate --plane plane_points.json --size 1280x720 --out camera.json\n"
            "IMAGES_OR_VIDEO: a directory of images, a pattern (img_%02d.png) or a video.\n"
            "Points files (aerofit.pose_points/1): {\"format\": \"aerofit.pose_points/1\", "
            "\"points\": [{\"world\": [x, y, z], \"pixel\": [u, v]}, ...]}; for --plane every "

@@ -73,7 +73,7 @@ const bool registered = RegisterCommand(
        sub->footer(
            "Examples:\n"
            "  aerofit fit datasets/paper/observations/balls.json --free cd,cm --out balls_fit.json\n"
-           "  aerofit fit datasets/paper/observations/frisbee.json --magnus-law linear --out -\n"
+           "  aerofit fit datasets/paper/observations/balls.json --magnus-law linear --out -\n"
            "--free takes cd, cl, cm (for every block), FAMILY.cd or OBJECT.cm, and launch\n"
            "names (speed, pitch_deg, heading_deg, aoa_deg, height, x0, y0, spin, t0), optionally\n"
            "FLIGHT.speed; launch names given here replace each flight's free_launch.");

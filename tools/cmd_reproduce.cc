@@ -262,8 +262,10 @@ const bool registered = RegisterCommand(
            "Run the paper's cases with its coefficients, refit them, and "
            "compare with the paper and the experiments");
        sub->footer(
-           "Example:\n  aerofit reproduce datasets/paper --out report.json "
-           "--plots plots");
+           "Example:\n"
+           "  aerofit reproduce datasets/paper --no-refit --out report.json --plots plots\n"
+           "Without --no-refit it also refits the paper's coefficients to its experiments and\n"
+           "adds the refit's predictions (about a minute more), as tools/main_job.sh does.");
        sub->add_option("dir", o->dir, "Paper dataset directory (with cases.json)");
        sub->add_option("--out", o->out, "JSON report (- for stdout)");
        sub->add_option("--plots", o->plots, "Directory for one PNG per case");

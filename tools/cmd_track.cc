@@ -157,8 +157,11 @@ const bool registered = RegisterCommand(
        CLI::App* sub = app.add_subcommand(
            "track", "Track a flying object through a video (fixed camera)");
        sub->footer(
-           "Example:\n  aerofit track F1.avi --out F1_track.json --overlay F1_montage.png\n"
-           "  (F1.avi from the example of aerofit render)\n"
+           "Example (render a clip, then track it):\n"
+           "  aerofit render datasets/paper/F1.json --camera vision/examples/side_camera.json "
+           "--out F1.avi\n"
+           "  aerofit track F1.avi --camera vision/examples/side_camera.json --out F1_track.json "
+           "--overlay F1_montage.png\n"
            "--colour takes hsv:H1-H2,S1-S2,V1-V2 (OpenCV HSV: H 0-179), rgb:R,G,B[,TOL] or "
            "#RRGGBB[,TOL].\n"
            "Frame times are the container's timestamps unless --fps is given.");

@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
       "aerofit: element-wrench flight model of sports objects, and the "
       "identification of its aerodynamic coefficients"};
   app.require_subcommand(1);
+  app.footer(
+      "Each SUBCOMMAND --help ends with examples that work as written from the repository\n"
+      "root (a test runs them). README.md has a guide through the toolkit, step by step.");
   app.set_version_flag("--version", "aerofit 0.1.0");
   auto commands = cli::RegisteredCommands();
   std::sort(commands.begin(), commands.end(),

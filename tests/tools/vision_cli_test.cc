@@ -181,8 +181,12 @@ TEST_F(VisionCliTest, CalibrateExamplesWork) {
     WriteBoardView(dir_ / "board_images" / ("view_" + std::to_string(i) + ".pgm"), R,
                    c - R * Eigen::Vector3d(0.1125, 0.0625, 0));
   }
-  const std::vector<std::string> ex = Examples("calibrate");
-  ASSERT_EQ(ex.size(), 3u);
+  // The three modes on synthetic inputs made here (the --help examples
+  // themselves run from the repository root in help_examples_test.cc).
+  const std::vector<std::string> ex = {
+      "calibrate board_images/ --board 9x6 --square 0.025 --out intrinsics.json",
+      "calibrate --points pose_points.json --intrinsics intrinsics.json --out camera.json",
+      "calibrate --plane plane_points.json --size 1280x720 --out camera.json"};
   Result r = Run(ex[0]);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("reprojection RMS"), std::string::npos) << r.err;
