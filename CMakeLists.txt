@@ -13,6 +13,11 @@ option(AEROFIT_BUILD_TESTS "Build the test suite" ${AEROFIT_TOP_LEVEL})
 option(AEROFIT_BUILD_TOOLS "Build the aerofit command line and benchmarks" ${AEROFIT_TOP_LEVEL})
 option(AEROFIT_NATIVE "Compile for this machine's CPU (-march=native); the default build runs on any x86-64" OFF)
 option(AEROFIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(AEROFIT_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only; implies ASan and UBSan)" OFF)
+if(AEROFIT_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "AEROFIT_BUILD_FUZZERS needs clang (libFuzzer): "
+                      "-DCMAKE_CXX_COMPILER=clang++ (see tools/fuzz.sh)")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -35,6 +40,10 @@ if(AEROFIT_BUILD_TOOLS)
   pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
   find_package(benchmark REQUIRED)
   add_subdirectory(tools)
+endif()
+
+if(AEROFIT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(AEROFIT_BUILD_TESTS)

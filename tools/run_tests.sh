@@ -1,8 +1,53 @@
 #!/usr/bin/env bash
 # Set up, build everything and run the whole test suite under ctest.
+#
+# Hardening (docs/HARDENING.md), with AEROFIT_HARDENING=1 (not yet on in CI:
+# the whole run with it has not been timed on a fresh 2-core machine within
+# CI's 30 minutes; the Release suite below already runs the fuzz regression
+# inputs and the command-line soak test): after the Release suite, the
+# whole suite again built with AddressSanitizer + UBSan (clang, -O1, in
+# build-asan) under ctest with leak detection, halting on the first report;
+# then every libFuzzer target for AEROFIT_FUZZ_SECONDS (default 30) seconds
+# (tools/fuzz.sh, in build-fuzz). Under ASan a few slow tests run at a reduced
+# size: AEROFIT_MONTE_CARLO_FITS (60 of 400 fits), AEROFIT_SOAK_RUNS (100 of
+# the soak's 300 command-line runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$SECONDS
+phase() { echo "== run_tests.sh: $1 (at $(((SECONDS - start) / 60)) min $(((SECONDS - start) % 60)) s)"; }
+
+hardening=${AEROFIT_HARDENING:-0}
+
 bash tools/setup.sh
+phase "Release build"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
+phase "Release tests"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+[[ "$hardening" == 1 ]] || exit 0
+
+phase "ASan + UBSan build (build-asan)"
+cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only -O1" -DAEROFIT_SANITIZE=ON > /dev/null
+# The program and every test program (not the benchmarks).
+mapfile -t targets < <(cmake --build build-asan --target help | sed -n 's/^\.\.\. \([a-z_]*_tests\)$/\1/p')
+cmake --build build-asan -j"$(nproc)" --target aerofit "${targets[@]}"
+
+phase "ASan + UBSan tests"
+# A sanitizer report ends the process with exit code 86, which no test
+# expects (the command line's codes are 0, 1 and 2).
+export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:exitcode=86
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:exitcode=86
+export LSAN_OPTIONS=suppressions=$PWD/tools/lsan.supp:exitcode=86
+if ! command -v llvm-symbolizer > /dev/null && [[ -x /usr/bin/llvm-symbolizer-14 ]]; then
+  export ASAN_SYMBOLIZER_PATH=/usr/bin/llvm-symbolizer-14
+fi
+# The package consumer links the sanitized static libraries: same compiler,
+# and the sanitizer runtimes.
+CXX=clang++ LDFLAGS="-fsanitize=address,undefined" \
+  AEROFIT_MONTE_CARLO_FITS=60 AEROFIT_SOAK_RUNS=100 \
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+
+phase "fuzzing"
+bash tools/fuzz.sh "${AEROFIT_FUZZ_SECONDS:-30}"
+phase "done"

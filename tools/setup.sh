@@ -7,6 +7,9 @@ pkgs=(
   libeigen3-dev libceres-dev libopencv-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libplplot-dev plplot-driver-cairo
+  # The hardening builds (tools/run_tests.sh in CI, tools/fuzz.sh): clang with
+  # its sanitizer and libFuzzer runtimes, and llvm-symbolizer for the reports.
+  clang libclang-rt-14-dev llvm-14
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -10,8 +10,31 @@
 namespace aerofit {
 namespace {
 
+// The compact dump of a value, stopped once it is longer than `limit`
+// characters. Not nlohmann's dump(), which recurses over the whole value: a
+// deeply nested array in a bad file ([[[[...]]]], 50 000 deep) overflowed the
+// stack while the error message was being made.
+void Brief(const nlohmann::json& v, std::size_t limit, std::string* out) {
+  if (out->size() > limit) return;
+  if (v.is_array() || v.is_object()) {
+    const bool array = v.is_array();
+    *out += array ? '[' : '{';
+    bool first = true;
+    for (auto it = v.begin(); it != v.end() && out->size() <= limit; ++it) {
+      if (!first) *out += ',';
+      first = false;
+      if (!array) *out += nlohmann::json(it.key()).dump() + ':';
+      Brief(it.value(), limit, out);
+    }
+    *out += array ? ']' : '}';
+  } else {
+    *out += v.dump();
+  }
+}
+
 std::string Describe(const nlohmann::json& v) {
-  std::string s = v.dump();
+  std::string s;
+  Brief(v, 60, &s);
   if (s.size() > 60) s = s.substr(0, 57) + "...";
   return s;
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,6 +24,15 @@ using fittest::PointsOf;
 using fittest::ScenarioOf;
 
 constexpr int kFits = 400;
+
+// AEROFIT_MONTE_CARLO_FITS=N runs N fits instead (the ASan build of CI, where
+// a fit is some 15 times slower, runs 60); the tolerances widen as
+// sqrt(400 / N), the statistics' standard errors.
+int FitCount() {
+  const char* env = std::getenv("AEROFIT_MONTE_CARLO_FITS");
+  const int n = env ? std::atoi(env) : 0;
+  return n >= 20 ? n : kFits;
+}
 constexpr double kNoise = 0.005;  // m per coordinate, and the stated sigma
 
 struct Tally {
@@ -45,7 +55,9 @@ TEST(MonteCarlo, IntervalsCoverTheTruthAndSigmasMatchTheScatter) {
   settings.start_factor = 1.1;
   double chi2_sum = 0.0;
   int dof = 0, failed = 0;
-  for (int n = 0; n < kFits; ++n) {
+  const int fits = FitCount();
+  const double widen = std::sqrt(static_cast<double>(kFits) / fits);
+  for (int n = 0; n < fits; ++n) {
     Scenario start = truth;
     start.launch.speed *= 0.95;
     FlightObservations f = FlightOf("ball", start, {"speed"});
@@ -68,7 +80,7 @@ TEST(MonteCarlo, IntervalsCoverTheTruthAndSigmasMatchTheScatter) {
     }
   }
   ASSERT_EQ(failed, 0);
-  const int m = kFits;
+  const int m = fits;
   for (const Tally& t : tally) {
     double mean = 0.0, mean_sigma = 0.0;
     for (int k = 0; k < m; ++k) {
@@ -85,9 +97,9 @@ TEST(MonteCarlo, IntervalsCoverTheTruthAndSigmasMatchTheScatter) {
         "scatter %.3g reported sigma %.3g ratio %.3f coverage %.3f\n",
         t.name.c_str(), t.truth, mean, (mean - t.truth) / (scatter / std::sqrt(m)),
         scatter, mean_sigma, ratio, coverage);
-    EXPECT_GE(coverage, 0.92) << t.name;
-    EXPECT_LE(coverage, 0.98) << t.name;
-    EXPECT_NEAR(ratio, 1.0, 0.15) << t.name;
+    EXPECT_GE(coverage, 0.95 - 0.03 * widen) << t.name;
+    EXPECT_LE(coverage, 0.95 + 0.03 * widen) << t.name;
+    EXPECT_NEAR(ratio, 1.0, 0.15 * widen) << t.name;
     // Least squares on a nearly linear problem: no visible bias.
     EXPECT_LT(std::abs(mean - t.truth), 4.0 * scatter / std::sqrt(m)) << t.name;
   }

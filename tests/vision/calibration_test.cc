@@ -30,7 +30,21 @@ CameraModel TrueCamera() {
 // A 10 x 7 squares chessboard (9 x 6 inner corners) of 25 mm squares with a
 // white margin, seen by `cam` from board pose (R_CB, t_CB), 3x3 samples per
 // pixel through the distortion.
-cv::Mat RenderBoard(const CameraModel& cam, const Eigen::Matrix3d& R_CB,
+// The normalized coordinates of every pixel corner of `cam`, (w + 1) x (h + 1),
+// computed once for all views (the undistortion is iterative, and was most of
+// this test's time, 60 s a test under ASan).
+cv::Mat NormalizedGrid(const CameraModel& cam) {
+  cv::Mat grid(cam.height + 1, cam.width + 1, CV_64FC2);
+  for (int v = 0; v <= cam.height; ++v) {
+    for (int u = 0; u <= cam.width; ++u) {
+      const Eigen::Vector2d c = NormalizedFromPixel(cam, Eigen::Vector2d(u, v));
+      grid.at<cv::Vec2d>(v, u) = cv::Vec2d(c.x(), c.y());
+    }
+  }
+  return grid;
+}
+
+cv::Mat RenderBoard(const CameraModel& cam, const cv::Mat& grid, const Eigen::Matrix3d& R_CB,
                     const Eigen::Vector3d& t_CB) {
   constexpr double sq = 0.025;
   cv::Mat img(cam.height, cam.width, CV_8UC3);
@@ -48,9 +62,13 @@ cv::Mat RenderBoard(const CameraModel& cam, const Eigen::Matrix3d& R_CB,
   };
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
-      const Eigen::Vector2d c = NormalizedFromPixel(cam, Eigen::Vector2d(u, v));
-      const Eigen::Vector2d cu = NormalizedFromPixel(cam, Eigen::Vector2d(u + 1, v)) - c;
-      const Eigen::Vector2d cv = NormalizedFromPixel(cam, Eigen::Vector2d(u, v + 1)) - c;
+      auto at = [&](int uu, int vv) {
+        const cv::Vec2d g = grid.at<cv::Vec2d>(vv, uu);
+        return Eigen::Vector2d(g[0], g[1]);
+      };
+      const Eigen::Vector2d c = at(u, v);
+      const Eigen::Vector2d cu = at(u + 1, v) - c;
+      const Eigen::Vector2d cv = at(u, v + 1) - c;
       double sum = 0;
       for (int a = -1; a <= 1; ++a) {
         for (int b = -1; b <= 1; ++b) {
@@ -69,6 +87,7 @@ std::vector<cv::Mat> BoardViews(const CameraModel& cam, int n) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<cv::Mat> views;
+  const cv::Mat grid = NormalizedGrid(cam);
   for (int i = 0; i < n; ++i) {
     const Eigen::Matrix3d R =
         (Eigen::AngleAxisd(0.5 * u(rng), Eigen::Vector3d::UnitX()) *
@@ -78,7 +97,7 @@ std::vector<cv::Mat> BoardViews(const CameraModel& cam, int n) {
     // Board centre (0.1125, 0.0625) in the board frame, 0.45-0.6 m ahead.
     const Eigen::Vector3d centre_C(0.05 * u(rng), 0.04 * u(rng), 0.52 + 0.07 * u(rng));
     const Eigen::Vector3d t = centre_C - R * Eigen::Vector3d(0.1125, 0.0625, 0);
-    views.push_back(RenderBoard(cam, R, t));
+    views.push_back(RenderBoard(cam, grid, R, t));
   }
   return views;
 }

@@ -17,6 +17,8 @@ namespace {
 constexpr int kSamplesPerAxis = 4;        // 4x4 ray samples per pixel
 constexpr double kMaxSubframeStepPx = 0.4;  // motion between two sub-frames
 constexpr int kMaxSubframes = 96;
+constexpr double kMaxProjectionPx = 1e7;    // farther off the image: not drawn
+constexpr int kMaxImageSide = 16384;        // px, as render --size
 
 // A small deterministic hash for per-subframe sample jitter.
 double Jitter(std::uint64_t a, std::uint64_t b) {
@@ -45,6 +47,13 @@ ClipRenderer::ClipRenderer(const Scenario& scenario, const CameraModel& camera,
     : scenario_(scenario), camera_(camera), options_(options) {
   if (camera.width <= 0 || camera.height <= 0) {
     throw InputError("camera " + camera.name + ": no image size");
+  }
+  // The limit of render --size: a camera file may say 100000 x 100000, whose
+  // frames (30 GB each) would exhaust the memory.
+  if (camera.width > kMaxImageSide || camera.height > kMaxImageSide) {
+    throw InputError("camera " + camera.name + ": an image of " + std::to_string(camera.width) +
+                     "x" + std::to_string(camera.height) + " px is too large to render (at most " +
+                     std::to_string(kMaxImageSide) + " px a side)");
   }
   if (!(options.fps > 0) || !std::isfinite(options.fps)) {
     throw InputError("render: the frame rate must be positive, got " +
@@ -94,8 +103,12 @@ ClipRenderer::ClipRenderer(const Scenario& scenario, const CameraModel& camera,
     }
   }
   const double blur_px = max_step_px * exposure_ * options.fps;
-  subframes_ = std::clamp(
-      static_cast<int>(std::ceil(blur_px / kMaxSubframeStepPx)), 1, kMaxSubframes);
+  // Clamped as a double: an absurd camera makes blur_px huge or NaN, which
+  // does not fit an int.
+  const double wanted_subframes = std::ceil(blur_px / kMaxSubframeStepPx);
+  subframes_ = wanted_subframes >= 1.0
+                   ? static_cast<int>(std::min<double>(wanted_subframes, kMaxSubframes))
+                   : 1;
   if (exposure_ == 0.0) subframes_ = 1;
 
   // Pass 2: every sub-frame pose.
@@ -240,16 +253,24 @@ void ClipRenderer::DrawObject(int k, cv::Mat* image, TruthFrame* truth) const {
     const FlightSample<double>& s = states_[k * n + j];
     const Eigen::Vector3d p_C = camera_.R * s.p_W + camera_.t;
     if (p_C.z() <= r_bound + 1e-3 || !ProjectPoint(camera_, s.p_W, &uv[j])) continue;
+    const double r = f * r_bound / p_C.z();
+    const double m = 1.15 * r + 3.0;
+    // A projection far off the image (absurd intrinsics or pose, e.g. 1e308
+    // in a camera file) has nothing to draw, and its box would not fit an int
+    // (UBSan: float-cast-overflow). NaN fails the test too.
+    if (!(std::abs(uv[j].x()) + m < kMaxProjectionPx &&
+          std::abs(uv[j].y()) + m < kMaxProjectionPx)) {
+      continue;
+    }
     seen[j] = true;
-    r_px[j] = f * r_bound / p_C.z();
+    r_px[j] = r;
     uv_sum += uv[j];
     ++n_seen;
-    const double m = 1.15 * r_px[j] + 3.0;
     const cv::Rect b(static_cast<int>(std::floor(uv[j].x() - m)),
                      static_cast<int>(std::floor(uv[j].y() - m)),
                      static_cast<int>(std::ceil(2 * m)) + 1,
                      static_cast<int>(std::ceil(2 * m)) + 1);
-    box = box.area() == 0 ? b : (box | b);
+    box = box.empty() ? b : (box | b);  // not area(): an int product
   }
   if (truth) {
     const double tk = k / options_.fps;
