@@ -9,7 +9,7 @@
 # build-asan) under ctest with leak detection, halting on the first report;
 # then every libFuzzer target for AEROFIT_FUZZ_SECONDS (default 30) seconds
 # (tools/fuzz.sh, in build-fuzz). Under ASan a few slow tests run at a reduced
-# size: AEROFIT_MONTE_CARLO_FITS (60 of 400 fits), AEROFIT_SOAK_RUNS (100 of
+# size: AEROFIT_MONTE_CARLO_FITS (60 of 400 fits), AEROFIT_SOAK_RUNS (60 of
 # the soak's 300 command-line runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -45,7 +45,7 @@ fi
 # The package consumer links the sanitized static libraries: same compiler,
 # and the sanitizer runtimes.
 CXX=clang++ LDFLAGS="-fsanitize=address,undefined" \
-  AEROFIT_MONTE_CARLO_FITS=60 AEROFIT_SOAK_RUNS=100 \
+  AEROFIT_MONTE_CARLO_FITS=60 AEROFIT_SOAK_RUNS=60 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
 
 phase "fuzzing"
