@@ -60,15 +60,25 @@ TEST(VideoToCoefficients, BallCdAndCmFromARenderedTrack) {
   const double cd_fit = s["cd"]["value"], cd_sigma = s["cd"]["sigma"];
   const double cm_fit = s["cm"]["value"], cm_sigma = s["cm"]["sigma"];
   SCOPED_TRACE(r.output);
+  // The issue's requirement: cd and cm each within 2 of their sigmas of the
+  // truth, cd within 5%. Both hold only if the tracker's per-frame sigma is
+  // honest: frame 0's exposure straddles the launch (the ball rests for its
+  // first half), so its centroid is 1.9 px off the flight's position at the
+  // frame time; the tracker sees the streak half as long as its neighbours'
+  // and inflates that frame's sigma (tracker.cc, BlurShortfallSigma). With a
+  // sigma of 0.1 px there it alone made the reduced chi-square 3.1 and put
+  // cm 4.6 sigma off.
   EXPECT_LT(std::abs(cd_fit - cd), 2 * cd_sigma) << cd_fit << " +- " << cd_sigma;
-  EXPECT_LT(std::abs(cd_fit - cd), 0.05 * cd);
-  // cm comes out 2.9% high, 4.6 of its reported sigmas: the fit's reduced
-  // chi-square is 3.1, so the tracker's per-frame sigma is too small for these
-  // clips by about 1.8x and the systematic centroid errors it leaves bias cm.
-  // What is asserted is what is reached; the 2-sigma target of the vision
-  // issue is not yet met for cm.
-  EXPECT_LT(std::abs(cm_fit - cm), 0.05 * cm) << cm_fit << " +- " << cm_sigma;
+  EXPECT_LT(std::abs(cd_fit - cd), 0.05 * cd) << cd_fit;
+  EXPECT_LT(std::abs(cm_fit - cm), 2 * cm_sigma) << cm_fit << " +- " << cm_sigma;
   EXPECT_GT(cm_sigma, 0.0);
+  // Sigmas neither too small (chi2/dof 3.1 before) nor grossly too large.
+  // They come out about twice the fit's residuals here (chi2/dof ~0.2): the
+  // fit absorbs the constant part of the centroid errors into the launch,
+  // and the per-frame sigma covers it.
+  const double chi2_reduced = fit["model"]["chi2_reduced"];
+  EXPECT_LT(chi2_reduced, 1.5);
+  EXPECT_GT(chi2_reduced, 0.05);
   EXPECT_LT(fit["residuals"]["flights"]["kick"]["pixels"]["rms_px"].get<double>(), 1.0);
 }
 

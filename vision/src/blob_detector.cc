@@ -1,5 +1,6 @@
 #include "aerofit/vision/blob_detector.h"
 
+#include <Eigen/Dense>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -8,6 +9,103 @@
 #include <opencv2/imgproc.hpp>
 
 namespace aerofit {
+
+namespace {
+
+// How far the fine region reaches beyond the coarse component [px]: the
+// faint ends of a motion-blur streak (and the pointed tips of a disc seen
+// edge-on) fall below the coarse threshold; cutting them off moves the
+// centroid towards the blob's middle by up to a few tenths of a pixel.
+constexpr int kRegionGrowPx = 2;
+// Coverage estimates are clamped to [0, 1]. Unclamped estimates would be
+// unbiased on rendered clips, but on real footage (where the compositing
+// model often fails around the object) negative coverage breaks the blob's
+// area and shape, and the tracker loses the ball (tests/vision/
+// real_footage_test.cc).
+constexpr double kMinAlpha = 0.0, kMaxAlpha = 1.0;
+// The centroid's standard deviation per axis (BlobCandidate::sigma_px):
+//   sigma^2 = kNoiseCorrelation var_noise + (kRimErrorPx / minor)^2 + floor^2.
+// var_noise propagates the noise of every pixel through its coverage and
+// the centroid (sum of var(alpha) (x - cx)^2 / area^2), with the noise level
+// the object's own pixels show (see Refine). Compression errors are not
+// independent from pixel to pixel (chroma at half resolution, 8x8
+// transforms): kNoiseCorrelation, the number of pixels that err together,
+// was measured on rendered clips (2 s, 1280x720, noise 2, motion blur;
+// MJPG .avi and mp4v .mp4) as the factor that makes the errors against the
+// renderer's truth match the sigmas. The rim term is what the coverage
+// model gets wrong at the object's edge (shading, a colour mixed with the
+// background, perspective): the fewer pixels across the object (`minor`,
+// the moment ellipse's semi-minor axis), the more of it is rim; 0.25 px over
+// the semi-minor axis matches the frisbee seen edge-on (2-3 px thick:
+// ~0.1 px) and the balls (5-12 px: 0.02-0.05 px) on those clips. The floor
+// (BlobDetectorOptions::sigma_floor_px) is the rest: the image centroid of
+// a sphere or disc is not quite the image of its centre (perspective).
+constexpr double kNoiseCorrelation = 9.0;
+constexpr double kRimErrorPx = 0.25;
+
+// See the call in Refine. Gauss-Newton over pixels with a clear difference
+// (|D| >= min_d) whose background is not of the object's chroma.
+void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, const cv::Mat& d,
+                 float min_d, double min_perp, cv::Vec3f* chroma) {
+  struct Px {
+    Eigen::Vector3d b, D;
+  };
+  std::vector<Px> px;
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* r = region.ptr<uchar>(y);
+    const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
+    const cv::Vec3f* Dp = D.ptr<cv::Vec3f>(y);
+    const float* dp = d.ptr<float>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      if (!r[x] || dp[x] < min_d) continue;
+      px.push_back({Eigen::Vector3d(bp[x][0], bp[x][1], bp[x][2]),
+                    Eigen::Vector3d(Dp[x][0], Dp[x][1], Dp[x][2])});
+    }
+  }
+  if (px.size() < 8) return;
+  const Eigen::Vector3d c0 = Eigen::Vector3d((*chroma)[0], (*chroma)[1], (*chroma)[2]).normalized();
+  // Two directions normal to c0.
+  Eigen::Vector3d e1 = c0.unitOrthogonal();
+  Eigen::Vector3d e2 = c0.cross(e1);
+  const double min_perp2 = min_perp * min_perp;
+  // Residuals at c0 + p1 e1 + p2 e2 (normalised); pixels are chosen at c0.
+  std::vector<char> use(px.size());
+  for (std::size_t i = 0; i < px.size(); ++i) use[i] = c0.cross(px[i].b).squaredNorm() >= min_perp2;
+  auto residuals = [&](const Eigen::Vector2d& p, Eigen::VectorXd* r) {
+    const Eigen::Vector3d c = (c0 + p[0] * e1 + p[1] * e2).normalized();
+    r->resize(px.size());
+    for (std::size_t i = 0; i < px.size(); ++i) {
+      const Eigen::Vector3d n = c.cross(px[i].b);
+      const double nn = n.norm();
+      (*r)[i] = use[i] && nn > 0 ? px[i].D.dot(n) / nn : 0.0;
+    }
+  };
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  Eigen::VectorXd r0, r1, r2;
+  constexpr double h = 1e-4;
+  for (int iter = 0; iter < 4; ++iter) {
+    residuals(p, &r0);
+    residuals(p + Eigen::Vector2d(h, 0), &r1);
+    residuals(p + Eigen::Vector2d(0, h), &r2);
+    Eigen::MatrixX2d J(px.size(), 2);
+    J.col(0) = (r1 - r0) / h;
+    J.col(1) = (r2 - r0) / h;
+    Eigen::Matrix2d JtJ = J.transpose() * J;
+    // Damping: steps along a direction the data do not determine (less than
+    // 1% of the best determined one) stay small.
+    const double mu = 1e-2 * JtJ.trace() + 1e-12;
+    JtJ.diagonal().array() += mu;
+    const Eigen::Vector2d step = -JtJ.ldlt().solve(J.transpose() * r0 + mu * p);
+    p += step;
+    if (step.norm() < 1e-4) break;
+  }
+  const Eigen::Vector3d c = (c0 + p[0] * e1 + p[1] * e2).normalized();
+  // Far from the core's colour: not the object's, or not converged.
+  if (!(c.dot(c0) > 0.95)) return;
+  *chroma = cv::Vec3f(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]));
+}
+
+}  // namespace
 
 int AutoDetectionScale(int width) { return width >= 1800 ? 3 : (width >= 1280 ? 2 : 1); }
 
@@ -178,15 +276,15 @@ bool BlobDetector::DetectNear(const cv::Mat& frame, const Eigen::Vector2d& uv,
 bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label,
                           const cv::Rect& small_box, BlobCandidate* out) const {
   const int s = background_.scale();
-  const int margin = 2 + s;
+  const int margin = kRegionGrowPx + s;
   const cv::Rect image(0, 0, frame.cols, frame.rows);
   const cv::Rect box =
       cv::Rect(small_box.x * s - margin, small_box.y * s - margin,
                small_box.width * s + 2 * margin, small_box.height * s + 2 * margin) &
       image;
   if (box.area() == 0) return false;
-  // The region: this component's pixels (at full resolution), grown by 2 px
-  // but not into other components.
+  // The region: this component's pixels (at full resolution), grown by
+  // kRegionGrowPx but not into other components.
   cv::Mat region(box.size(), CV_8U), others(box.size(), CV_8U);
   for (int y = 0; y < box.height; ++y) {
     const int ys = std::min((box.y + y) / s, labels.rows - 1);
@@ -199,7 +297,9 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
       o[x] = (l != 0 && l != label) ? 255 : 0;
     }
   }
-  cv::dilate(region, region, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 5)));
+  cv::dilate(region, region,
+             cv::getStructuringElement(cv::MORPH_RECT,
+                                       cv::Size(2 * kRegionGrowPx + 1, 2 * kRegionGrowPx + 1)));
   region.setTo(0, others);
 
   const cv::Mat I = frame(box), B = background_.full()(box);
@@ -271,10 +371,23 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   // checked per pixel).
   const double core_norm = std::sqrt(colour_sum.dot(colour_sum)) / n_core;
   const bool use_chroma = core_norm > 20.0;
-  const cv::Vec3f chroma =
+  cv::Vec3f chroma =
       use_chroma ? colour_sum * static_cast<float>(1.0 / (core_norm * n_core)) : cv::Vec3f(0, 0, 0);
   const double min_perp = std::max(8.0 * sigma, 20.0);
   const double min_perp2 = min_perp * min_perp;
+  // The core of a small or thin, motion-blurred object is rarely fully
+  // covered: its mean colour is mixed with the background's, and a chroma
+  // off by that mixture biases the coverage of every pixel whose background
+  // differs from the average one (by up to 0.5 px for a frisbee seen
+  // edge-on against clouds). Unmix it: every pixel's difference
+  // D = alpha (s C - B) lies in the plane of C and its background B, so C
+  // minimises sum_i (D_i . u_i)^2, u_i the unit normal of the plane of C and
+  // B_i (the noise of D normal to it), by Gauss-Newton in the two directions
+  // normal to C, damped towards the core's colour: a background of one
+  // colour leaves a line of solutions, along which the core's is kept.
+  if (use_chroma) {
+    UnmixChroma(region, B, D, d, static_cast<float>(full_threshold_), min_perp, &chroma);
+  }
   const double t = full_threshold_;
   double A = 0, Sx = 0, Sy = 0, Sxx = 0, Sxy = 0, Syy = 0;
   // Moments of the pixels at least half covered, for the shape: a motion-blur
@@ -284,6 +397,9 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   // Noise of the centroid: sum over fractional pixels of var(alpha) x^2,
   // accumulated as moments about the origin and centred afterwards.
   double N0 = 0, Nx = 0, Ny = 0, Nxx = 0, Nyy = 0;
+  // Noise seen on the object's own pixels (below).
+  double R2 = 0;
+  int Rn = 0;
   for (int y = 0; y < box.height; ++y) {
     const uchar* r = region.ptr<uchar>(y);
     const uchar* nc = not_core.ptr<uchar>(y);
@@ -304,8 +420,16 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
       const cv::Vec3f Bperp = Bf - chroma * chroma.dot(Bf);
       const double bperp2 = Bperp.dot(Bperp);
       if (use_chroma && bperp2 >= min_perp2) {
-        alpha = std::clamp(-static_cast<double>(Dp[x].dot(Bperp)) / bperp2, 0.0, 1.0);
+        alpha = std::clamp(-static_cast<double>(Dp[x].dot(Bperp)) / bperp2, kMinAlpha, kMaxAlpha);
         var = sigma * sigma / bperp2;
+        if (dp[x] >= t) {
+          // The part of D normal to the plane of C and B: no object or
+          // background colour makes it, only noise (sensor, compression).
+          const cv::Vec3f normal = chroma.cross(Bf);
+          const double r = Dp[x].dot(normal);
+          R2 += r * r / bperp2;
+          ++Rn;
+        }
       } else if (nc[x]) {
         // Object and background of one chroma: the two-colour model with the
         // nearest core pixel's colour as the object's.
@@ -315,7 +439,7 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
         if (n2 < 9.0 * t * t) {
           alpha = dp[x] > t ? 1.0 : 0.0;
         } else {
-          alpha = std::clamp(static_cast<double>(Dp[x].dot(OB)) / n2, 0.0, 1.0);
+          alpha = std::clamp(static_cast<double>(Dp[x].dot(OB)) / n2, kMinAlpha, kMaxAlpha);
           var = sigma * sigma / n2;
         }
       }
@@ -327,7 +451,7 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
         Nxx += var * px * px;
         Nyy += var * py * py;
       }
-      if (alpha <= 0) continue;
+      if (alpha == 0) continue;
       const double px = box.x + x;
       if (alpha >= 0.5) {
         H0 += 1;
@@ -374,9 +498,15 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
     const Eigen::Vector2d hl = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(hc).eigenvalues().cwiseMax(1.0 / 12.0);
     c.fill = H0 / (std::numbers::pi * 4.0 * std::sqrt(hl[0] * hl[1]));
   }
-  const double var_u = (Nxx - 2 * cx * Nx + cx * cx * N0) / (A * A);
-  const double var_v = (Nyy - 2 * cy * Ny + cy * cy * N0) / (A * A);
-  c.sigma_px = std::sqrt(std::max({var_u, var_v, 0.0}) +
+  // The noise: the background's sensor noise, or what the object's pixels
+  // show if that is more (compression errors concentrate on moving edges:
+  // 2-3 times the sensor noise for mp4v, about 1.3 times for MJPG).
+  const double noise_scale2 =
+      Rn >= 10 ? std::max(1.0, R2 / Rn / (sigma * sigma)) : 1.0;
+  const double var_u = noise_scale2 * (Nxx - 2 * cx * Nx + cx * cx * N0) / (A * A);
+  const double var_v = noise_scale2 * (Nyy - 2 * cy * Ny + cy * cy * N0) / (A * A);
+  const double rim = kRimErrorPx / std::max(c.minor_px, 0.5);
+  c.sigma_px = std::sqrt(kNoiseCorrelation * std::max({var_u, var_v, 0.0}) + rim * rim +
                          options_.sigma_floor_px * options_.sigma_floor_px);
   c.colour = colour_sum * (1.0f / static_cast<float>(n_core));
   std::nth_element(core_contrast.begin(), core_contrast.begin() + core_contrast.size() / 2,

@@ -59,6 +59,60 @@ double SizeCost(double ratio) {
 
 bool SizeCompatible(double ratio) { return ratio > 1.0 / 3.0 && ratio < 3.0; }
 
+// Variance [px^2] of a blob's moment ellipse along the unit direction u
+// minus across it: (L^2 / 12 for a motion-blur streak of length L of a round
+// object; plus the shape's own elongation for others.
+double StreakVariance(const BlobCandidate& c, const Eigen::Vector2d& u) {
+  const double l1 = 0.25 * c.major_px * c.major_px, l2 = 0.25 * c.minor_px * c.minor_px;
+  const double ca = std::cos(c.angle), sa = std::sin(c.angle);
+  const double along = u.x() * ca + u.y() * sa;
+  const double c2 = along * along;
+  return (l1 - l2) * (2.0 * c2 - 1.0);
+}
+
+// Extra standard deviation [px] per detection of a chain for motion that
+// started or stopped within the exposure (a launch, a bounce, a catch,
+// the end of a rendered flight): the centroid is the time average of the
+// object's position over the exposure, which is the position at
+// mid-exposure only when it moved all the time. The streak then is shorter
+// than its neighbours' (interpolated from the detections before and after,
+// extrapolated at the ends): a shortfall dL in length puts the centroid
+// off by up to about dL / 4 (exactly that for an object at rest during the
+// first half of the exposure). Shortfalls within max(1 px, 15%) of the
+// streak are measurement noise (and a frisbee's changing attitude).
+template <typename Obs>
+std::vector<double> BlurShortfallSigma(const std::vector<Obs>& obs) {
+  const int n = static_cast<int>(obs.size());
+  std::vector<double> extra(n, 0.0);
+  if (n < 3) return extra;
+  auto consecutive = [&](int a, int b) { return obs[b].frame - obs[a].frame == b - a; };
+  for (int i = 0; i < n; ++i) {
+    // The direction of motion from the neighbours.
+    const int lo = std::max(0, i - 1), hi = std::min(n - 1, i + 1);
+    Eigen::Vector2d u = obs[hi].candidate.uv - obs[lo].candidate.uv;
+    if (u.norm() < 1e-9) continue;
+    u.normalize();
+    double expected;
+    if (i > 0 && i + 1 < n && consecutive(i - 1, i + 1)) {
+      expected = 0.5 * (StreakVariance(obs[i - 1].candidate, u) +
+                        StreakVariance(obs[i + 1].candidate, u));
+    } else if (i + 2 < n && consecutive(i, i + 2)) {
+      expected = 2.0 * StreakVariance(obs[i + 1].candidate, u) -
+                 StreakVariance(obs[i + 2].candidate, u);
+    } else if (i >= 2 && consecutive(i - 2, i)) {
+      expected = 2.0 * StreakVariance(obs[i - 1].candidate, u) -
+                 StreakVariance(obs[i - 2].candidate, u);
+    } else {
+      continue;
+    }
+    const double L_expected = std::sqrt(12.0 * std::max(expected, 0.0));
+    const double L = std::sqrt(12.0 * std::max(StreakVariance(obs[i].candidate, u), 0.0));
+    const double shortfall = L_expected - L - std::max(1.0, 0.15 * L_expected);
+    if (shortfall > 0) extra[i] = 0.25 * shortfall;
+  }
+  return extra;
+}
+
 }  // namespace
 
 Tracker::Tracker(const TrackerOptions& options, cv::Size frame_size)
@@ -385,6 +439,7 @@ Track Tracker::Result(const std::string& video, double fps) const {
     meas_var = std::max(meas_var, h->meas_var);
   }
   const double sigma_filter = std::sqrt(std::max(meas_var, kMinFilterSigmaPx * kMinFilterSigmaPx));
+  const std::vector<double> blur_sigma = BlurShortfallSigma(chain);
   // Detected frames, and the filter's prediction across short gaps (inside
   // the image).
   ConstantAccelerationFilter f;
@@ -394,7 +449,7 @@ Track Tracker::Result(const std::string& video, double fps) const {
     TrackFrame& tf = track.frames[pos];
     tf.status = TrackStatus::kDetected;
     tf.uv = o.candidate.uv;
-    tf.sigma_px = o.candidate.sigma_px;
+    tf.sigma_px = std::hypot(o.candidate.sigma_px, blur_sigma[i]);
     tf.radius_px = o.candidate.radius_px;
     if (i == 1) f = StartFilter(chain[0], chain[1]);
     if (i >= 2) {

@@ -15,8 +15,20 @@
 //    position: the object's area centroid, unbiased by a textured
 //    background, and for a motion-blur streak (alpha = the fraction of the
 //    exposure a pixel was covered) the position at mid-exposure.
-// 3. Its uncertainty: the sensor noise propagated through the centroid,
-//    plus a floor (sigma_floor_px) for what the model leaves out.
+//    The object's chroma is unmixed from the background's first (the core
+//    of a thin or blurred object is rarely fully covered): every pixel's
+//    difference lies in the plane of the object's chroma and its background.
+// 3. Its uncertainty per axis (sigma_px):
+//      sigma^2 = 9 var_noise + (0.25 px / minor_px)^2 + sigma_floor_px^2,
+//    var_noise the noise propagated through the coverage and the centroid,
+//    at the noise level the object's own pixels show (compression errors
+//    concentrate there), times 9 for compression errors that are correlated
+//    over about 3x3 px; the second term for coverage errors at the rim,
+//    which weigh more the thinner the blob; the floor for perspective (an
+//    image centroid is not the image of the centre). Calibrated on rendered
+//    clips (.avi, .mp4) so that error / sigma has an RMS near 1 (0.9-1.3).
+//    The tracker adds a term for motion that starts or stops within the
+//    exposure (tracker.h).
 // 4. Shape: the alpha-weighted second moments give the ellipse of the blob;
 //    `fill` = area / moment-ellipse area of the pixels at least half covered
 //    (of the alpha map for blobs under 20 such pixels) is ~1 for a ball, a
@@ -60,7 +72,7 @@ struct BlobDetectorOptions {
   double min_radius_px = 1.5;   // smaller blobs are noise
   double max_radius_px = 0.0;   // 0: 12% of the smaller image side
   int max_candidates = 48;      // per frame, the largest first
-  double sigma_floor_px = 0.1;
+  double sigma_floor_px = 0.03;  // perspective and the rest (see 3. above)
   double background_rate = 0.02;
   std::optional<ColourModel> colour;
 };

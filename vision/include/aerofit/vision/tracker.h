@@ -28,7 +28,11 @@
 // region is given, one that started in it. Tracks that ended
 // or began near it and continue it within the gate (or after a bounce start
 // again where it was, with its size and colour) are chained to it. Frames
-// of the object's track: "detected" where measured, "predicted" (the
+// of the object's track: "detected" where measured (sigma_px: the blob's,
+// blob_detector.h, combined with dL / 4 where the motion-blur streak is
+// shorter by dL than its neighbours' say: the object started or stopped
+// moving within the exposure, a launch or a bounce, and the centroid is off
+// the mid-exposure position by up to that much), "predicted" (the
 // filter's extrapolation) across gaps of at most max_missed frames, "lost"
 // elsewhere.
 #ifndef AEROFIT_VISION_TRACKER_H_
