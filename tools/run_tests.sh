@@ -1,22 +1,21 @@
 #!/usr/bin/env bash
 # Set up, build everything and run the whole test suite under ctest.
 #
-# Hardening (docs/HARDENING.md), with AEROFIT_HARDENING=1 (not yet on in CI:
-# the whole run with it has not been timed on a fresh 2-core machine within
-# CI's 30 minutes; the Release suite below already runs the fuzz regression
-# inputs and the command-line soak test): after the Release suite, the
-# whole suite again built with AddressSanitizer + UBSan (clang, -O1, in
-# build-asan) under ctest with leak detection, halting on the first report;
-# then every libFuzzer target for AEROFIT_FUZZ_SECONDS (default 30) seconds
-# (tools/fuzz.sh, in build-fuzz). Under ASan a few slow tests run at a reduced
-# size: AEROFIT_MONTE_CARLO_FITS (60 of 400 fits), AEROFIT_SOAK_RUNS (60 of
-# the soak's 300 command-line runs).
+# Hardening (docs/HARDENING.md), on in CI (CI=true) or with
+# AEROFIT_HARDENING=1; AEROFIT_HARDENING=0 turns it off: after the Release
+# suite, the whole suite again built with AddressSanitizer + UBSan (clang,
+# -O1, in build-asan) under ctest with leak detection, halting on the first
+# report; then every libFuzzer target for AEROFIT_FUZZ_SECONDS (default 20)
+# seconds (tools/fuzz.sh, in build-fuzz). Under ASan two slow tests run at a
+# reduced size: AEROFIT_MONTE_CARLO_FITS (60 of 400 fits), AEROFIT_SOAK_RUNS
+# (60 of the soak's 300 command-line runs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
 phase() { echo "== run_tests.sh: $1 (at $(((SECONDS - start) / 60)) min $(((SECONDS - start) % 60)) s)"; }
 
-hardening=${AEROFIT_HARDENING:-0}
+if [[ "${CI:-}" == true ]]; then default_hardening=1; else default_hardening=0; fi
+hardening=${AEROFIT_HARDENING:-$default_hardening}
 
 bash tools/setup.sh
 phase "Release build"
@@ -49,5 +48,5 @@ CXX=clang++ LDFLAGS="-fsanitize=address,undefined" \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
 
 phase "fuzzing"
-bash tools/fuzz.sh "${AEROFIT_FUZZ_SECONDS:-30}"
+bash tools/fuzz.sh "${AEROFIT_FUZZ_SECONDS:-20}"
 phase "done"

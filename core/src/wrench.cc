@@ -1,5 +1,6 @@
 #include "aerofit/core/wrench.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
 
 namespace aerofit {
@@ -207,6 +208,64 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
   jacobian->block<3, 3>(6, 3) = Sncm - SkP;
   jacobian->block<3, 3>(9, 0) = Spm + SkP;
   jacobian->block<3, 3>(9, 3) = Spcm + skew(skcc0, skcc1, skcc2).transpose();
+}
+
+// The flip term. For a cell with centroid c (in its plane, normal N) and
+// u = U + w x c:
+//   n_up = up . (u x c) = c . (up x U) + (w . c)(up . c) - |c|^2 (up . w),
+//   grad_c n_up = up x U + w (up . c) + up (w . c) - 2 c (up . w),
+//   d n_up/dU = c x up,  d n_up/dw = c (up . c) - |c|^2 up,
+//   d n_up/dup = U x c + c (w . c) - |c|^2 w.
+// The band test runs on every cell (about a fifth of the Jacobian loop's
+// work); the few cells inside do the rest.
+void AccumulateLiftFlipJacobian(const ElementMesh& mesh, const Vec3<double>& U,
+                                const Vec3<double>& w, const Vec3<double>& up,
+                                double band, LiftFlipJacobian* jacobian) {
+  jacobian->setZero();
+  if (!(band > 0.0)) return;
+  constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
+  const double* cx = mesh.cx.data();
+  const double* cy = mesh.cy.data();
+  const double* cz = mesh.cz.data();
+  const double* nx = mesh.nx.data();
+  const double* ny = mesh.ny.data();
+  const double* nz = mesh.nz.data();
+  const double* A = mesh.area.data();
+  const double ax = up[1] * U[2] - up[2] * U[1];  // up x U
+  const double ay = up[2] * U[0] - up[0] * U[2];
+  const double az = up[0] * U[1] - up[1] * U[0];
+  const double up_w = up.dot(w);
+  const double band2 = band * band;
+  const int n = static_cast<int>(mesh.size());
+  for (int e = 0; e < n; ++e) {
+    const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
+    const double up_c = up[0] * c0 + up[1] * c1 + up[2] * c2;
+    const double w_c = w[0] * c0 + w[1] * c1 + w[2] * c2;
+    const double cc = c0 * c0 + c1 * c1 + c2 * c2;
+    const double n_up = ax * c0 + ay * c1 + az * c2 + w_c * up_c - cc * up_w;
+    double g0 = ax + w[0] * up_c + up[0] * w_c - 2.0 * up_w * c0;
+    double g1 = ay + w[1] * up_c + up[1] * w_c - 2.0 * up_w * c1;
+    double g2 = az + w[2] * up_c + up[2] * w_c - 2.0 * up_w * c2;
+    const double gN = g0 * nx[e] + g1 * ny[e] + g2 * nz[e];
+    g0 -= gN * nx[e];
+    g1 -= gN * ny[e];
+    g2 -= gN * nz[e];
+    const double D2 = band2 * (g0 * g0 + g1 * g1 + g2 * g2) * A[e];
+    if (!(n_up * n_up < D2)) [[likely]] continue;
+    const Vec3<double> c(c0, c1, c2);
+    const Vec3<double> u = U + w.cross(c);
+    const Vec3<double> nv = u.cross(c);
+    const double s2 = u.squaredNorm(), n2 = nv.squaredNorm();
+    if (!(n2 > r2 * cc * s2)) continue;  // no defined lift direction
+    const Vec3<double> g = (A[e] * s2 / std::sqrt(n2)) * nv;
+    Eigen::Matrix<double, 1, 9> dn;
+    dn.segment<3>(0) = c.cross(up).transpose();
+    dn.segment<3>(3) = (c * up_c - cc * up).transpose();
+    dn.segment<3>(6) = (U.cross(c) + c * w_c - cc * w).transpose();
+    dn /= std::sqrt(D2);
+    jacobian->topRows<3>() += g * dn;
+    jacobian->bottomRows<3>() += c.cross(g) * dn;
+  }
 }
 
 }  // namespace aerofit

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -28,6 +29,45 @@ const char* kCoefNames[3] = {"cd", "cl", "cm"};
 // nuisances) the solver eliminates the launch blocks by a Schur complement,
 // and the identifiability and covariance use sparse QR.
 constexpr int kLargeProblem = 150;
+
+// Ends a solve (with success) when a free coefficient reaches its bound.
+class BoundHitCallback : public ceres::IterationCallback {
+ public:
+  explicit BoundHitCallback(std::function<bool()> hit) : hit_(std::move(hit)) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return hit_() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  std::function<bool()> hit_;
+};
+
+// Ends a solve (with success) once progress is statistically negligible:
+// two successive accepted steps, each predicted fairly by the model (ratio >
+// 0.25), each lowering chi2 by less than 0.02, so the estimates move by
+// about 0.1 sigma or less per step. Ceres' own tests are relative to the cost
+// and the parameters; on noisy data (chi2 of order the number of residuals)
+// they keep the solver chasing changes far below the noise. On a spinning
+// disc they cannot even be met: the paper's lift flips make chi2 itself
+// rough by about 0.01-0.05 (1e-5 m jumps in every point), and past that the
+// solver only trades noise (docs/MODEL_NOTES.md). Only when cost > 1:
+// noise-free data (cost -> 0) still converge to Ceres' tolerances.
+class NegligibleProgressCallback : public ceres::IterationCallback {
+ public:
+  static constexpr double kCostChange = 1e-2;  // cost = chi2 / 2
+  void Reset() { small_steps_ = 0; }
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+    if (it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
+    const bool small = it.cost > 1.0 && it.cost_change >= 0.0 &&
+                       it.cost_change < kCostChange && it.relative_decrease > 0.25;
+    small_steps_ = small ? small_steps_ + 1 : 0;
+    return small_steps_ >= 2 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                             : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  int small_steps_ = 0;
+};
 
 struct FlightRef {
   const Observations* file;
@@ -74,6 +114,13 @@ ceres::CostFunction* MakeCost(Functor* f, bool numeric) {
   return new ceres::AutoDiffCostFunction<Functor, ceres::DYNAMIC,
                                          kCoefficientBlockSize,
                                          kLaunchBlockSize>(f, f->num_residuals());
+}
+
+// The fixed step of a prism body in a fit (see FitObservations).
+double FitStepFor(const Scenario& s) {
+  constexpr double kMaxStep = 4e-3, kMaxTurn = 0.4;  // s, rad per step
+  const double spin = s.launch.spin.norm();
+  return spin * kMaxStep > kMaxTurn ? kMaxTurn / spin : kMaxStep;
 }
 
 bool IsLaunchName(const std::string& s) { return !LaunchIndicesOf(s).empty(); }
@@ -249,25 +296,29 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     }
   }
 
-  // Prism bodies fly on fixed 2 ms steps in a fit (unless their scenario
-  // sets a step): on a spinning disc the paper's lift flips make the adaptive
+  // Prism bodies fly on fixed steps in a fit (unless their scenario sets a
+  // step): on a spinning disc the paper's lift flips make the adaptive
   // controller's accept/reject sequence change with tiny parameter changes,
   // which moves the flight by ~1e-4 m and leaves the solver chasing noise;
-  // on fixed steps the jumps are ~1e-6 m. 2 ms keeps the landing within
-  // 1 mm of 1 ms (Paper/PaperConvergence) (docs/MODEL_NOTES.md).
-  auto needs_fixed_steps = [](const FlightObservations& f) {
-    return f.scenario.body.family() == ElementFamily::kPrism &&
-           f.scenario.options.integrator.fixed_step <= 0.0;
+  // on fixed steps the jumps are ~1e-6 m. The step is 4 ms, or less so that
+  // the disc turns at most 0.4 rad per step: against 0.25 ms steps that
+  // moves the paper's F1 and F2 landings by 46 and 62 um and a 2 s track at
+  // 27 fps by 27 um RMS (docs/MODEL_NOTES.md).
+  auto is_prism = [](const FlightObservations& f) {
+    return f.scenario.body.family() == ElementFamily::kPrism;
   };
-  std::vector<FlightObservations> fixed_step_flights;
+  std::vector<FlightObservations> prism_flights;
   for (const FlightRef& f : flights) {
-    if (needs_fixed_steps(*f.flight)) fixed_step_flights.push_back(*f.flight);
+    if (is_prism(*f.flight)) prism_flights.push_back(*f.flight);
   }
   // Point at the copies only now: the vector no longer grows.
   for (std::size_t k = 0, next = 0; k < flights.size(); ++k) {
-    if (!needs_fixed_steps(*flights[k].flight)) continue;
-    FlightObservations& copy = fixed_step_flights[next++];
-    copy.scenario.options.integrator.fixed_step = 2e-3;
+    if (!is_prism(*flights[k].flight)) continue;
+    FlightObservations& copy = prism_flights[next++];
+    if (copy.scenario.options.integrator.fixed_step <= 0.0) {
+      copy.scenario.options.integrator.fixed_step = FitStepFor(copy.scenario);
+    }
+    copy.scenario.options.lift_derivative = LiftDerivative::kContinuum;
     flights[k].flight = &copy;
   }
 
@@ -423,6 +474,12 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   options.gradient_tolerance = 1e-12;
   options.parameter_tolerance = 1e-8;
   options.num_threads = 1;
+  // With bounds, Ceres' trust-region minimizer follows each step by a line
+  // search whose gradients cost one more simulation with Jets per iteration
+  // (a third of a disc fit's time). Steps are projected onto the bounds
+  // anyway, and a coefficient that reaches its bound is held by the active
+  // set below.
+  options.max_num_line_search_step_size_iterations = 0;
   options.minimizer_progress_to_stdout = settings.verbose;
   ceres::Solver::Summary summary;
 
@@ -475,22 +532,34 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
     return cost;
   };
-  auto solve = [&]() {
-    for (int round = 0; round < 4; ++round) {
-      configure_linear_solver();
-      ceres::Solver::Options short_options = options;
-      short_options.max_num_iterations = std::min(6, settings.max_iterations);
-      ceres::Solve(short_options, &problem, &summary);
-      total_iterations += static_cast<int>(summary.iterations.size());
-      if (!summary.IsSolutionUsable()) return;
-      const bool changed = hold_bounds();
-      if (!changed && summary.termination_type == ceres::CONVERGENCE) break;
+  // A solve stops early when a free coefficient reaches its bound 0, so that
+  // it is held there and the rest solved freely; without a bound to hold it
+  // runs to convergence (one Solve: each restart costs a Jacobian).
+  BoundHitCallback bound_hit([&]() {
+    for (auto& [key, c] : coef) {
+      for (int i = 0; i < 3; ++i) {
+        if (coef_free[key][i] && !held[key][i] && c[i] <= 1e-12) return true;
+      }
     }
+    return false;
+  });
+  NegligibleProgressCallback negligible;
+  options.update_state_every_iteration = true;
+  options.callbacks = {&bound_hit, &negligible};
+  auto run = [&]() {
     configure_linear_solver();
+    negligible.Reset();
     ceres::Solve(options, &problem, &summary);
     total_iterations += static_cast<int>(summary.iterations.size());
-    if (!summary.IsSolutionUsable()) return;
-    hold_bounds();
+  };
+  auto solve = [&]() {
+    int free_coefficients = 0;
+    for (const auto& [key, f] : coef_free) free_coefficients += f[0] + f[1] + f[2];
+    for (int round = 0; round <= free_coefficients; ++round) {
+      run();
+      if (!summary.IsSolutionUsable()) return;
+      if (!hold_bounds()) break;
+    }
     // Release a held coefficient if raising it lowers the cost.
     bool released = false;
     for (auto& [key, c] : coef) {
@@ -510,11 +579,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
         }
       }
     }
-    if (released) {
-      configure_linear_solver();
-      ceres::Solve(options, &problem, &summary);
-      total_iterations += static_cast<int>(summary.iterations.size());
-    }
+    if (released) run();
   };
   for (int outer = 0; outer < (robust ? 12 : 1); ++outer) {
     solve();
@@ -549,8 +614,12 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   }
   out.iterations = total_iterations;
   out.termination = summary.message;
-  out.converged = summary.termination_type == ceres::CONVERGENCE;
+  // USER_SUCCESS: NegligibleProgressCallback (a bound hit is always followed
+  // by another solve).
+  out.converged = summary.termination_type == ceres::CONVERGENCE ||
+                  summary.termination_type == ceres::USER_SUCCESS;
   out.simulations = counter->simulations.load();
+  out.simulations_with_derivatives = counter->with_derivatives.load();
   if (!summary.IsSolutionUsable()) {
     // Nothing trustworthy to report: the caller exits 1 and writes nothing.
     out.converged = false;

@@ -342,6 +342,79 @@ TEST(FlightDerivatives, SpinningFrisbeeJetIsWithinTheLiftFlipNoise) {
   EXPECT_NEAR(land.p_W[0].v[0], fd, 0.02 * std::abs(fd));
 }
 
+// The continuum lift derivative (wrench.h, what fits use) against wide
+// central differences, on the paper's 1056-cell frisbee spinning at 108
+// rad/s: every column of the 2 s track at 27 fps (positions, 162 numbers)
+// for cd, cl, cm, speed, pitch and the spin. A difference over 1% of a
+// value moves the flip line across many cells, so it measures the slope a
+// solver sees. Measured: the continuum derivative within 0.8% of it (the
+// spin; 0.3% and less for the rest), the exact piecewise one off by 16%
+// (the spin) and 6% (cd).
+TEST(FlightDerivatives, ContinuumLiftDerivativeIsTheSlopeOverWideDifferences) {
+  Scenario s = LoadScenario(PaperDir() + "/F2.json");
+  s.coefficients.cm = 0.01;
+  s.options.integrator.fixed_step = 4e-3;
+  s.options.event.kind = EventKind::kNone;
+  s.options.max_time = 2.01;
+  std::vector<double> times;
+  for (int k = 1; k <= 54; ++k) times.push_back(k / 27.0);
+  constexpr int N = 6;
+  using Jet = ceres::Jet<double, N>;
+  const double p0[N] = {s.coefficients.cd, s.coefficients.cl, s.coefficients.cm,
+                        s.launch.speed,    s.launch.pitch,    s.launch.spin[2]};
+  auto track = [&](const auto* p, LiftDerivative how) {
+    using T = std::remove_cvref_t<decltype(p[0])>;
+    FlightModel<T> model;
+    model.body = &s.body;
+    model.coefficients = s.coefficients.cast<T>();
+    model.coefficients.cd = p[0];
+    model.coefficients.cl = p[1];
+    model.coefficients.cm = p[2];
+    model.air = s.air.cast<T>();
+    model.gravity = s.gravity.cast<T>();
+    LaunchConditions<T> launch = s.launch.cast<T>();
+    launch.speed = p[3];
+    launch.pitch = p[4];
+    launch.spin[2] = p[5];
+    FlightOptions options = s.options;
+    options.lift_derivative = how;
+    std::vector<T> t(times.begin(), times.end());
+    return SimulateFlight(model, launch, options, t).samples;
+  };
+  Jet pj[N];
+  for (int i = 0; i < N; ++i) pj[i] = Jet(p0[i], i);
+  const auto continuum = track(pj, LiftDerivative::kContinuum);
+  const auto piecewise = track(pj, LiftDerivative::kPiecewise);
+  const char* names[N] = {"cd", "cl", "cm", "speed", "pitch", "spin"};
+  double worst_piecewise = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const double h = 1e-2 * std::abs(p0[i]);
+    double pp[N], pm[N];
+    std::copy(p0, p0 + N, pp);
+    std::copy(p0, p0 + N, pm);
+    pp[i] += h;
+    pm[i] -= h;
+    const auto a = track(pp, LiftDerivative::kPiecewise);
+    const auto b = track(pm, LiftDerivative::kPiecewise);
+    double fd2 = 0, ec = 0, ep = 0;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      for (int j = 0; j < 3; ++j) {
+        const double fd = (a[k].p_W[j] - b[k].p_W[j]) / (2 * h);
+        fd2 += fd * fd;
+        ec += std::pow(continuum[k].p_W[j].v[i] - fd, 2);
+        ep += std::pow(piecewise[k].p_W[j].v[i] - fd, 2);
+      }
+    }
+    const double rel_c = std::sqrt(ec / fd2), rel_p = std::sqrt(ep / fd2);
+    std::printf("[ slope ] %-5s continuum %.2e piecewise %.2e (relative)\n", names[i],
+                rel_c, rel_p);
+    EXPECT_LT(rel_c, 0.015) << names[i];
+    worst_piecewise = std::max(worst_piecewise, rel_p);
+  }
+  // Without the flip term the slope is missed: the test can tell.
+  EXPECT_GT(worst_piecewise, 0.05);
+}
+
 TEST(FlightDerivatives, SpinningBallLandingJetMatchesCentralDifferences) {
   Scenario s = Ball(0.0);
   s.launch.spin = Vec3<double>(0, 60, 30);

@@ -4,6 +4,7 @@
 //   build/tools/aerofit_bench --benchmark_filter=Fit
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <random>
 
 #include "aerofit/fit/fit_problem.h"
@@ -34,7 +35,8 @@ Observations FrisbeeTrack() {
   for (std::size_t k = 0; k < times.size(); ++k) {
     PointObservation p;
     p.t = times[k];
-    p.position = r.samples[k].p_W + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    const double nf = std::getenv("AEROFIT_BENCH_NOISE_FREE") ? 0.0 : 1.0;
+    p.position = r.samples[k].p_W + nf * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     p.sigma = 0.005;
     f.points.push_back(p);
   }
@@ -54,13 +56,19 @@ void BM_FitFrisbeeTrack(benchmark::State& state, bool numeric) {
   FitSettings s;
   s.numeric_diff = numeric;
   s.start_factor = 1.2;
+  s.verbose = std::getenv("AEROFIT_BENCH_VERBOSE") != nullptr;
   FitResult r;
   for (auto _ : state) r = FitObservations({obs}, s);
   state.counters["converged"] = r.converged;
   state.counters["iterations"] = r.iterations;
   state.counters["simulations"] = static_cast<double>(r.simulations);
+  state.counters["with_jets"] = static_cast<double>(r.simulations_with_derivatives);
   state.counters["free"] = r.free_parameters;
   state.counters["chi2_reduced"] = r.chi2_reduced;
+  state.counters["s_solve"] = r.seconds_solve;
+  state.counters["condition"] = r.condition;
+  state.counters["s_identifiability"] = r.seconds_identifiability;
+  state.counters["s_covariance"] = r.seconds_covariance;
 }
 BENCHMARK_CAPTURE(BM_FitFrisbeeTrack, autodiff, false)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_CAPTURE(BM_FitFrisbeeTrack, numeric, true)->Iterations(1)->Unit(benchmark::kSecond);

@@ -129,6 +129,39 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                 bool with_lift, ElementSums<double>* sums,
                                 ElementJacobian* jacobian);
 
+// The part of the lift sums' derivative that the per-cell formula misses:
+// each prism cell's lift flips sign where n_up = up . n crosses 0 (eq. 4),
+// and where a parameter moves that flip line across the disc, the sums
+// change by whole cells' lifts. The exact derivative of the discrete sum is
+// blind to that (sign' = 0 between flips), yet on a spinning disc it shapes
+// how the flight responds to cd, the spin and the launch angle over any
+// step a solver takes (measured: up to 16% of a Jacobian column). This term
+// is the derivative of the sum's continuum limit instead: a cell within a
+// band |n_up| < D = band |grad_c n_up| sqrt(A) of the flip line (grad in the
+// cell's plane) counts as partly flipped, sign ~ n_up / D, which adds
+// g (d n_up / d input) / D with g the cell's lift for sign +1. In the mean
+// over where the line falls this is the continuum's boundary term for any
+// band width; a narrow band follows a curved, moving line better (the
+// line is a circle through the disc's centre, tangent to outer rings).
+// Rows lift_n, lift_cn (3 each); columns U, w, up (3 each). Values are not
+// touched: they stay the paper's. (docs/MODEL_NOTES.md, "The lift flip and
+// the derivative a fit needs".)
+using LiftFlipJacobian = Eigen::Matrix<double, 6, 9>;
+void AccumulateLiftFlipJacobian(const ElementMesh& mesh, const Vec3<double>& U,
+                                const Vec3<double>& w, const Vec3<double>& up,
+                                double band, LiftFlipJacobian* jacobian);
+// The band half-width in units of sqrt(A_e). Measured on a 2 s spinning
+// frisbee track (22 x 48 cells, 2 ms steps), Jacobian columns against wide
+// central differences: 0.1 gives <= 0.5% in every column, 1.0 up to 2.6%
+// (spin), 4.0 up to 7%; without the term, 16%; 0.03 is noisier again.
+// (FlightDerivatives.ContinuumLiftDerivativeIsTheSlopeOverWideDifferences.)
+constexpr double kLiftFlipBand = 0.1;
+
+// How Jets differentiate the lift of prism cells: `kPiecewise` is the exact
+// derivative of the discrete sum between flips; `kContinuum` adds the flip
+// term above (what fits use: it is the slope over a solver's step).
+enum class LiftDerivative { kPiecewise, kContinuum };
+
 // A ceres::Jet-like scalar over double: value `a`, derivative vector `v`.
 template <typename T>
 concept FirstOrderJet = requires(const T& x) {
@@ -142,7 +175,8 @@ concept FirstOrderJet = requires(const T& x) {
 template <typename T>
 inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
                            const Vec3<T>& w, const Vec3<T>& up,
-                           ElementSums<T>* sums) {
+                           ElementSums<T>* sums,
+                           LiftDerivative lift_derivative = LiftDerivative::kPiecewise) {
   const bool with_lift = mesh.family == ElementFamily::kPrism;
   if constexpr (std::is_same_v<T, double>) {
     AccumulateElementsDouble(mesh, U, w, up, with_lift, sums);
@@ -158,7 +192,15 @@ inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
       din.row(i) = U[i].v.transpose();
       din.row(3 + i) = w[i].v.transpose();
     }
-    const Eigen::Matrix<double, 12, N> dout = J * din;
+    Eigen::Matrix<double, 12, N> dout = J * din;
+    if (with_lift && lift_derivative == LiftDerivative::kContinuum) {
+      LiftFlipJacobian F;
+      AccumulateLiftFlipJacobian(mesh, Ud, wd, upd, kLiftFlipBand, &F);
+      Eigen::Matrix<double, 9, N> din9(9, U[0].v.size());
+      din9.template topRows<6>() = din;
+      for (int i = 0; i < 3; ++i) din9.row(6 + i) = up[i].v.transpose();
+      dout.template bottomRows<6>() += F * din9;
+    }
     Vec3<T>* outs[4] = {&sums->drag_u, &sums->drag_cu, &sums->lift_n,
                         &sums->lift_cn};
     const Vec3<double>* vals[4] = {&sd.drag_u, &sd.drag_cu, &sd.lift_n,
@@ -224,6 +266,8 @@ struct FlightModel {
   Coefficients<T> coefficients;
   Air<T> air;
   Vec3<T> gravity = Vec3<T>(T(0), T(0), T(-kStandardGravity));
+  // Only matters for Jets on prism bodies (see LiftDerivative).
+  LiftDerivative lift_derivative = LiftDerivative::kPiecewise;
 };
 
 // The total force in G and moment in B, for the equations of motion.
@@ -240,7 +284,7 @@ void ComputeWrench(const FlightModel<T>& model, const Vec3<T>& v_W,
   const Vec3<T> V_B = R_WB.transpose() * V_W;
   const Vec3<T> up_B = R_WB.row(2).transpose();
   ElementSums<T> sums;
-  ElementSumsFor(mesh, V_B, w_B, up_B, &sums);
+  ElementSumsFor(mesh, V_B, w_B, up_B, &sums, model.lift_derivative);
   const T kd = T(-0.5) * rho * coef.cd;
   const T kl = T(0.5) * rho * coef.cl;
   // Magnus is computed in B too: the same vector, rotated with the rest.
@@ -261,7 +305,7 @@ WrenchTerms<T> ComputeWrenchTerms(const FlightModel<T>& model,
   const Vec3<T> V_B = R_WB.transpose() * (v_W - model.air.wind);
   const Vec3<T> up_B = R_WB.row(2).transpose();
   ElementSums<T> sums;
-  ElementSumsFor(mesh, V_B, w_B, up_B, &sums);
+  ElementSumsFor(mesh, V_B, w_B, up_B, &sums, model.lift_derivative);
   const T kd = T(-0.5) * rho * coef.cd;
   const T kl = T(0.5) * rho * coef.cl;
   WrenchTerms<T> terms;

@@ -43,7 +43,7 @@ class EndpointResidual {
 
   template <typename T>
   bool operator()(const T* coef, const T* launch, T* residuals) const {
-    if (counter_) ++counter_->simulations;
+    if (counter_) counter_->Count<T>();
     const FlightResult<T> r = SimulateWithBlocks<T>(
         *scenario_, magnus_law_, coef, launch, options_, {});
     if (r.end.kind == "time_limit") return false;

@@ -64,6 +64,7 @@ struct FitResult {
   double cost = 0.0;
   int iterations = 0;
   long simulations = 0;
+  long simulations_with_derivatives = 0;  // of those, with Jets (Jacobians)
   double seconds = 0.0;
   double seconds_solve = 0.0, seconds_identifiability = 0.0, seconds_covariance = 0.0;
 

@@ -40,7 +40,7 @@ class PixelResidual {
 
   template <typename T>
   bool operator()(const T* coef, const T* launch, T* residuals) const {
-    if (counter_) ++counter_->simulations;
+    if (counter_) counter_->Count<T>();
     std::vector<Vec3<T>> p;
     if (!SampledPositions<T>(*scenario_, magnus_law_, coef, launch, times_, &p)) {
       return false;

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace aerofit {
@@ -17,6 +18,12 @@ struct ResidualWeights {
 
 struct SimulationCounter {
   std::atomic<long> simulations{0};
+  std::atomic<long> with_derivatives{0};  // of those, with Jets
+  template <typename T>
+  void Count() {
+    ++simulations;
+    if constexpr (!std::is_same_v<T, double>) ++with_derivatives;
+  }
 };
 
 }  // namespace aerofit
