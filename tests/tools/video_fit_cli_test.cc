@@ -1,6 +1,7 @@
 // Video to coefficients, end to end through the real program: render a 2 s
-// kick at 27 fps (1280x720, noise 2 grey levels, motion blur), track it, and
-// fit the ball's cd and cm to the track's pixels.
+// kick or throw at 27 fps (1280x720, noise 2 grey levels, motion blur),
+// track it, and fit the ball's cd and cm, or the frisbee's cd, cl and cm, to
+// the track's pixels.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,6 +81,67 @@ TEST(VideoToCoefficients, BallCdAndCmFromARenderedTrack) {
   EXPECT_LT(chi2_reduced, 1.5);
   EXPECT_GT(chi2_reduced, 0.05);
   EXPECT_LT(fit["residuals"]["flights"]["kick"]["pixels"]["rms_px"].get<double>(), 1.0);
+}
+
+std::string Frisbee(double cd, double cl, double cm) {
+  return R"({"format": "aerofit.scenario/1", "name": "throw",
+    "body": {"kind": "disc", "radius": 0.13, "thickness": 0.025, "mass": 0.038,
+             "rings": 22, "sectors": 48},
+    "coefficients": {"cd": )" + std::to_string(cd) + R"(, "cl": )" + std::to_string(cl) +
+         R"(, "cm": )" + std::to_string(cm) + R"(},
+    "launch": {"speed": 9, "pitch_deg": 15, "height": 2.5, "spin": [0, 0, 108]}})";
+}
+
+// The paper's frisbee (1056 cells, 108 rad/s), thrown so that it flies
+// 2.07 s (56 frames): cd, cl and cm free with the launch speed, pitch and
+// height. One side camera sees the Magnus force (sideways, along the line
+// of sight) only through the disc's apparent size, so cm comes with a wide
+// sigma; the assertion is that the sigma is honest about it.
+TEST(VideoToCoefficients, FrisbeeCdClCmFromARenderedTrack) {
+  const std::string dir = TempDir("video-fit-frisbee");
+  const double cd = 0.03, cl = 0.085, cm = 0.01;
+  WriteText(dir + "/camera.json", kCamera);
+  WriteText(dir + "/truth_scenario.json", Frisbee(cd, cl, cm));
+  RunResult r = RunAerofit(
+      "render truth_scenario.json --camera camera.json --out clip.avi --truth truth.json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAerofit("track clip.avi --camera camera.json --out track.json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json track = nlohmann::json::parse(ReadText(dir + "/track.json"));
+  int detected = 0;
+  for (const auto& f : track["frames"]) detected += f["status"] == "detected";
+  EXPECT_GE(detected, 54);
+  nlohmann::json guess = nlohmann::json::parse(Frisbee(1.3 * cd, 1.3 * cl, 1.3 * cm));
+  guess["launch"]["speed"] = 8.5;
+  guess["launch"]["pitch_deg"] = 14;
+  guess["launch"]["height"] = 2.4;
+  guess["event"] = {{"kind", "ground"}, {"max_time", 5}};
+  const nlohmann::json obs = {
+      {"format", "aerofit.observations/1"},
+      {"cameras", {{"side", "camera.json"}}},
+      {"flights", {{{"name", "throw"}, {"object", "frisbee"}, {"scenario", guess},
+                    {"track", {{"path", "track.json"}, {"camera", "side"}}},
+                    {"free_launch", {"speed", "pitch_deg", "height"}}}}}};
+  WriteText(dir + "/obs.json", obs.dump(2));
+  r = RunAerofit("fit obs.json --free cd,cl,cm --out fit.json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  SCOPED_TRACE(r.output);
+  const nlohmann::json fit = nlohmann::json::parse(ReadText(dir + "/fit.json"));
+  const auto& p = fit["families"]["prism"];
+  const double truth[3] = {cd, cl, cm};
+  const char* names[3] = {"cd", "cl", "cm"};
+  for (int i = 0; i < 3; ++i) {
+    const double v = p[names[i]]["value"], sigma = p[names[i]]["sigma"];
+    std::printf("[ frisbee ] %s %.6g +- %.3g (truth %g, %.2f sigma)\n", names[i], v,
+                sigma, truth[i], std::abs(v - truth[i]) / sigma);
+    EXPECT_GT(sigma, 0.0) << names[i];
+    EXPECT_LT(std::abs(v - truth[i]), 2 * sigma) << names[i] << " " << v << " +- " << sigma;
+  }
+  EXPECT_LT(std::abs(p["cd"]["value"].get<double>() - cd), 0.05 * cd);
+  EXPECT_TRUE(fit["converged"].get<bool>());
+  const double chi2_reduced = fit["model"]["chi2_reduced"];
+  EXPECT_LT(chi2_reduced, 1.5);
+  EXPECT_GT(chi2_reduced, 0.05);
 }
 
 }  // namespace
