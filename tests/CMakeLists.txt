@@ -13,8 +13,18 @@ function(aerofit_test_program name folder)
     AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     AEROFIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     AEROFIT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # ctest -j starts tests in descending COST: the command-line and vision
+  # programs hold the long tests (the README guide, clips, the soak), which
+  # should not be left to run alone at the end.
+  set(cost 1)
+  if(DEFINED AEROFIT_TEST_COST_${name})
+    set(cost ${AEROFIT_TEST_COST_${name}})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST ${cost})
 endfunction()
+set(AEROFIT_TEST_COST_tools_tests 30)
+set(AEROFIT_TEST_COST_vision_tests 20)
+set(AEROFIT_TEST_COST_fit_tests 10)
 
 aerofit_test_program(core_tests core aerofit::core Ceres::ceres)
 if(TARGET aerofit_fit)
@@ -35,4 +45,4 @@ endif()
 # A downstream project built against the installed package.
 add_test(NAME PackageConsumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(PackageConsumer PROPERTIES TIMEOUT 600)
+set_tests_properties(PackageConsumer PROPERTIES TIMEOUT 600 COST 30)

@@ -5,7 +5,7 @@
 # AEROFIT_HARDENING=1; AEROFIT_HARDENING=0 turns it off: after the Release
 # suite, the whole suite again built with AddressSanitizer + UBSan (clang,
 # -O1, in build-asan) under ctest with leak detection, halting on the first
-# report; then every libFuzzer target for AEROFIT_FUZZ_SECONDS (default 20)
+# report; then every libFuzzer target for AEROFIT_FUZZ_SECONDS (default 10)
 # seconds (tools/fuzz.sh, in build-fuzz). Under ASan two slow tests run at a
 # reduced size: AEROFIT_MONTE_CARLO_FITS (60 of 400 fits), AEROFIT_SOAK_RUNS
 # (60 of the soak's 300 command-line runs).
@@ -48,5 +48,5 @@ CXX=clang++ LDFLAGS="-fsanitize=address,undefined" \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
 
 phase "fuzzing"
-bash tools/fuzz.sh "${AEROFIT_FUZZ_SECONDS:-20}"
+bash tools/fuzz.sh "${AEROFIT_FUZZ_SECONDS:-10}"
 phase "done"

@@ -223,6 +223,8 @@ TEST(ReadmeGuide, AMisspelledCommandFails) {
   const std::size_t at = script.find("aerofit simulate");
   ASSERT_NE(at, std::string::npos);
   script.replace(at, 16, "aerofit simulat");
+  // Only up to the typo: the rest of the guide is the test above.
+  script.resize(script.find('\n', at) + 1);
   std::string output;
   const std::vector<std::string> failures = RunGuide(script, "readme-guide-typo", &output);
   ASSERT_EQ(failures.size(), 1u) << output;
