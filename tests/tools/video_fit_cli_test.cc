@@ -27,34 +27,45 @@ std::string Ball(double cd, double cm) {
     "samples": {"rate_hz": 27}})";
 }
 
-TEST(VideoToCoefficients, BallCdAndCmFromARenderedTrack) {
-  const std::string dir = TempDir("video-fit");
-  const double cd = 0.1, cm = 0.01;
+// Renders truth_scenario.json through the side camera, tracks the clip, and
+// returns how many frames the tracker detected the object in.
+int RenderAndTrack(const std::string& dir, const std::string& scenario_json) {
   WriteText(dir + "/camera.json", kCamera);
-  WriteText(dir + "/truth_scenario.json", Ball(cd, cm));
+  WriteText(dir + "/truth_scenario.json", scenario_json);
   RunResult r = RunAerofit(
       "render truth_scenario.json --camera camera.json --out clip.avi --truth truth.json", dir);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
   r = RunAerofit("track clip.avi --camera camera.json --out track.json", dir);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  if (r.exit_code != 0) return 0;
   const nlohmann::json track = nlohmann::json::parse(ReadText(dir + "/track.json"));
   int detected = 0;
   for (const auto& f : track["frames"]) detected += f["status"] == "detected";
-  EXPECT_GE(detected, 50);
+  return detected;
+}
+
+// One flight seen by the side camera, its track as pixel observations.
+nlohmann::json TrackObservations(const std::string& name, const std::string& object,
+                                 const nlohmann::json& guess) {
+  return {{"format", "aerofit.observations/1"},
+          {"cameras", {{"side", "camera.json"}}},
+          {"flights", {{{"name", name}, {"object", object}, {"scenario", guess},
+                        {"track", {{"path", "track.json"}, {"camera", "side"}}},
+                        {"free_launch", {"speed", "pitch_deg", "height"}}}}}};
+}
+
+TEST(VideoToCoefficients, BallCdAndCmFromARenderedTrack) {
+  const std::string dir = TempDir("video-fit");
+  const double cd = 0.1, cm = 0.01;
+  EXPECT_GE(RenderAndTrack(dir, Ball(cd, cm)), 50);
   // The guess: coefficients 30% off, launch a little off.
   nlohmann::json guess = nlohmann::json::parse(Ball(1.3 * cd, 1.3 * cm));
   guess.erase("samples");
   guess["launch"]["speed"] = 12.5;
   guess["launch"]["pitch_deg"] = 43;
   guess["event"] = {{"kind", "ground"}, {"max_time", 5}};
-  const nlohmann::json obs = {
-      {"format", "aerofit.observations/1"},
-      {"cameras", {{"side", "camera.json"}}},
-      {"flights", {{{"name", "kick"}, {"object", "ball"}, {"scenario", guess},
-                    {"track", {{"path", "track.json"}, {"camera", "side"}}},
-                    {"free_launch", {"speed", "pitch_deg", "height"}}}}}};
-  WriteText(dir + "/obs.json", obs.dump(2));
-  r = RunAerofit("fit obs.json --free cd,cm --out fit.json", dir);
+  WriteText(dir + "/obs.json", TrackObservations("kick", "ball", guess).dump(2));
+  const RunResult r = RunAerofit("fit obs.json --free cd,cm --out fit.json", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json fit = nlohmann::json::parse(ReadText(dir + "/fit.json"));
   const auto& s = fit["families"]["surface"];
@@ -100,30 +111,14 @@ std::string Frisbee(double cd, double cl, double cm) {
 TEST(VideoToCoefficients, FrisbeeCdClCmFromARenderedTrack) {
   const std::string dir = TempDir("video-fit-frisbee");
   const double cd = 0.03, cl = 0.085, cm = 0.01;
-  WriteText(dir + "/camera.json", kCamera);
-  WriteText(dir + "/truth_scenario.json", Frisbee(cd, cl, cm));
-  RunResult r = RunAerofit(
-      "render truth_scenario.json --camera camera.json --out clip.avi --truth truth.json", dir);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  r = RunAerofit("track clip.avi --camera camera.json --out track.json", dir);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const nlohmann::json track = nlohmann::json::parse(ReadText(dir + "/track.json"));
-  int detected = 0;
-  for (const auto& f : track["frames"]) detected += f["status"] == "detected";
-  EXPECT_GE(detected, 54);
+  EXPECT_GE(RenderAndTrack(dir, Frisbee(cd, cl, cm)), 54);
   nlohmann::json guess = nlohmann::json::parse(Frisbee(1.3 * cd, 1.3 * cl, 1.3 * cm));
   guess["launch"]["speed"] = 8.5;
   guess["launch"]["pitch_deg"] = 14;
   guess["launch"]["height"] = 2.4;
   guess["event"] = {{"kind", "ground"}, {"max_time", 5}};
-  const nlohmann::json obs = {
-      {"format", "aerofit.observations/1"},
-      {"cameras", {{"side", "camera.json"}}},
-      {"flights", {{{"name", "throw"}, {"object", "frisbee"}, {"scenario", guess},
-                    {"track", {{"path", "track.json"}, {"camera", "side"}}},
-                    {"free_launch", {"speed", "pitch_deg", "height"}}}}}};
-  WriteText(dir + "/obs.json", obs.dump(2));
-  r = RunAerofit("fit obs.json --free cd,cl,cm --out fit.json", dir);
+  WriteText(dir + "/obs.json", TrackObservations("throw", "frisbee", guess).dump(2));
+  const RunResult r = RunAerofit("fit obs.json --free cd,cl,cm --out fit.json", dir);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   SCOPED_TRACE(r.output);
   const nlohmann::json fit = nlohmann::json::parse(ReadText(dir + "/fit.json"));
