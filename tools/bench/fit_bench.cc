@@ -2,6 +2,8 @@
 // cm and 9 launch quantities free), autodiff against numeric differences,
 // and the paper refit.
 //   build/tools/aerofit_bench --benchmark_filter=Fit
+// AEROFIT_BENCH_VERBOSE=1 prints Ceres' iterations; AEROFIT_BENCH_NOISE_FREE=1
+// fits the track without its 5 mm noise (to see how the solver converges).
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
