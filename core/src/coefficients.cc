@@ -18,4 +18,20 @@ bool ParseMagnusLaw(const std::string& name, MagnusLaw* law) {
   return false;
 }
 
+const char* LiftSignName(LiftSign sign) {
+  return sign == LiftSign::kCentroid ? "centroid" : "cell_average";
+}
+
+bool ParseLiftSign(const std::string& name, LiftSign* sign) {
+  if (name == "cell_average") {
+    *sign = LiftSign::kCellAverage;
+    return true;
+  }
+  if (name == "centroid") {
+    *sign = LiftSign::kCentroid;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace aerofit

@@ -207,6 +207,11 @@ Scenario ParseScenario(const nlohmann::json& json, const std::string& file,
         c.FailValue("magnus_law", "\"paper\" or \"linear\"");
       }
     }
+    if (c.Has("lift_sign")) {
+      if (!ParseLiftSign(c.String("lift_sign"), &s.coefficients.lift_sign)) {
+        c.FailValue("lift_sign", "\"cell_average\" or \"centroid\"");
+      }
+    }
     if (s.body.family() == ElementFamily::kSurface && s.coefficients.cl != 0.0) {
       s.notes.push_back("cl is ignored: surface elements feel no lift");
     }

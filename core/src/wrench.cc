@@ -1,6 +1,7 @@
 #include "aerofit/core/wrench.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace aerofit {
@@ -16,7 +17,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"),
 void AccumulateElementsDouble(const ElementMesh& mesh, const Vec3<double>& U,
                               const Vec3<double>& w, const Vec3<double>& up,
                               bool with_lift, ElementSums<double>* sums) {
-  AccumulateElements<double>(mesh, U, w, up, with_lift, sums);
+  AccumulateElements<double>(mesh, U, w, up, with_lift, sums, LiftSign::kCentroid);
 }
 
 }  // namespace aerofit
@@ -210,61 +211,142 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
   jacobian->block<3, 3>(9, 3) = Spcm + skew(skcc0, skcc1, skcc2).transpose();
 }
 
-// The flip term. For a cell with centroid c (in its plane, normal N) and
-// u = U + w x c:
-//   n_up = up . (u x c) = c . (up x U) + (w . c)(up . c) - |c|^2 (up . w),
-//   grad_c n_up = up x U + w (up . c) + up (w . c) - 2 c (up . w),
-//   d n_up/dU = c x up,  d n_up/dw = c (up . c) - |c|^2 up,
-//   d n_up/dup = U x c + c (w . c) - |c|^2 w.
-// The band test runs on every cell (about a fifth of the Jacobian loop's
-// work); the few cells inside do the rest.
-void AccumulateLiftFlipJacobian(const ElementMesh& mesh, const Vec3<double>& U,
-                                const Vec3<double>& w, const Vec3<double>& up,
-                                double band, LiftFlipJacobian* jacobian) {
-  jacobian->setZero();
-  if (!(band > 0.0)) return;
+// n_up^2 - D^2 for the cells [start, start + count): negative inside the
+// band. The pass that every evaluation makes, so it is vectorised for the
+// CPU like the element loops.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(AEROFIT_NO_TARGET_CLONES) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#endif
+static void StraddleExcess(const ElementMesh& mesh, int start, int count,
+                           const Vec3<double>& U, const Vec3<double>& w,
+                           const Vec3<double>& up, double* excess) {
+  constexpr double b2 = kCellAverageBand * kCellAverageBand;
+  const double* cx = mesh.cx.data() + start;
+  const double* cy = mesh.cy.data() + start;
+  const double* cz = mesh.cz.data() + start;
+  const double* Nx = mesh.nx.data() + start;
+  const double* Ny = mesh.ny.data() + start;
+  const double* Nz = mesh.nz.data() + start;
+  const double* A = mesh.area.data() + start;
+  const double ax = up[1] * U[2] - up[2] * U[1];  // up x U
+  const double ay = up[2] * U[0] - up[0] * U[2];
+  const double az = up[0] * U[1] - up[1] * U[0];
+  const double upx = up[0], upy = up[1], upz = up[2];
+  const double wx = w[0], wy = w[1], wz = w[2];
+  const double Ux = U[0], Uy = U[1], Uz = U[2];
+  const double up_w = upx * wx + upy * wy + upz * wz;
+  for (int i = 0; i < count; ++i) {
+    const double c0 = cx[i], c1 = cy[i], c2 = cz[i];
+    const double ux = Ux + (wy * c2 - wz * c1);
+    const double uy = Uy + (wz * c0 - wx * c2);
+    const double uz = Uz + (wx * c1 - wy * c0);
+    const double n_up = (uy * c2 - uz * c1) * upx + (uz * c0 - ux * c2) * upy +
+                        (ux * c1 - uy * c0) * upz;
+    const double up_c = upx * c0 + upy * c1 + upz * c2;
+    const double w_c = wx * c0 + wy * c1 + wz * c2;
+    double g0 = ax + wx * up_c + upx * w_c - 2.0 * up_w * c0;
+    double g1 = ay + wy * up_c + upy * w_c - 2.0 * up_w * c1;
+    double g2 = az + wz * up_c + upz * w_c - 2.0 * up_w * c2;
+    const double gN = g0 * Nx[i] + g1 * Ny[i] + g2 * Nz[i];
+    g0 -= gN * Nx[i];
+    g1 -= gN * Ny[i];
+    g2 -= gN * Nz[i];
+    excess[i] = n_up * n_up - (b2 * A[i]) * (g0 * g0 + g1 * g1 + g2 * g2);
+  }
+}
+
+// The cell-average correction. For an in-band cell (see wrench.h), with
+// u = U + w x c, n = u x c, G = A |u|^2 n/|n| and D^2 = LiftStraddleWidth2:
+//   value:   (r - s) G, r = x (3 - x^2)/2 with x = n_up / D, s the
+//            centroid sign used by the loops;
+//   derivative: (r - s) dG + G dr^T, dr = 3/2 (1 - x^2) (dn_up - x dD) / D,
+//     dn_up/dU = c x up, dn_up/dw = c (up . c) - |c|^2 up, dn_up/dup = n;
+//     dD = D (g_perp^T / |g_perp|^2) dgrad, with grad = grad_c n_up and
+//     dgrad/dU = [up]x, dgrad/dw = (up . c) I + up c^T - 2 c up^T,
+//     dgrad/dup = -[U]x + w c^T + (w . c) I - 2 c w^T;
+//     dG/du = n m^T + k [c]x^T (the loop's formula with sign +1), du/dU = I,
+//     du/dw = [c]x^T.
+// The band test is one vectorised pass over a block of cells; the few
+// cells inside then do the rest.
+void AccumulateLiftStraddle(const ElementMesh& mesh, const Vec3<double>& U,
+                            const Vec3<double>& w, const Vec3<double>& up,
+                            ElementSums<double>* sums,
+                            LiftStraddleJacobian* jacobian) {
+  if (jacobian != nullptr) jacobian->setZero();
   constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
   const double* cz = mesh.cz.data();
-  const double* nx = mesh.nx.data();
-  const double* ny = mesh.ny.data();
-  const double* nz = mesh.nz.data();
+  const double* Nx = mesh.nx.data();
+  const double* Ny = mesh.ny.data();
+  const double* Nz = mesh.nz.data();
   const double* A = mesh.area.data();
-  const double ax = up[1] * U[2] - up[2] * U[1];  // up x U
-  const double ay = up[2] * U[0] - up[0] * U[2];
-  const double az = up[0] * U[1] - up[1] * U[0];
   const double up_w = up.dot(w);
-  const double band2 = band * band;
+  auto skew = [](const Vec3<double>& v) {
+    Eigen::Matrix3d m;
+    m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
+    return m;
+  };
   const int n = static_cast<int>(mesh.size());
-  for (int e = 0; e < n; ++e) {
-    const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
-    const double up_c = up[0] * c0 + up[1] * c1 + up[2] * c2;
-    const double w_c = w[0] * c0 + w[1] * c1 + w[2] * c2;
-    const double cc = c0 * c0 + c1 * c1 + c2 * c2;
-    const double n_up = ax * c0 + ay * c1 + az * c2 + w_c * up_c - cc * up_w;
-    double g0 = ax + w[0] * up_c + up[0] * w_c - 2.0 * up_w * c0;
-    double g1 = ay + w[1] * up_c + up[1] * w_c - 2.0 * up_w * c1;
-    double g2 = az + w[2] * up_c + up[2] * w_c - 2.0 * up_w * c2;
-    const double gN = g0 * nx[e] + g1 * ny[e] + g2 * nz[e];
-    g0 -= gN * nx[e];
-    g1 -= gN * ny[e];
-    g2 -= gN * nz[e];
-    const double D2 = band2 * (g0 * g0 + g1 * g1 + g2 * g2) * A[e];
-    if (!(n_up * n_up < D2)) [[likely]] continue;
-    const Vec3<double> c(c0, c1, c2);
-    const Vec3<double> u = U + w.cross(c);
-    const Vec3<double> nv = u.cross(c);
-    const double s2 = u.squaredNorm(), n2 = nv.squaredNorm();
-    if (!(n2 > r2 * cc * s2)) continue;  // no defined lift direction
-    const Vec3<double> g = (A[e] * s2 / std::sqrt(n2)) * nv;
-    Eigen::Matrix<double, 1, 9> dn;
-    dn.segment<3>(0) = c.cross(up).transpose();
-    dn.segment<3>(3) = (c * up_c - cc * up).transpose();
-    dn.segment<3>(6) = (U.cross(c) + c * w_c - cc * w).transpose();
-    dn /= std::sqrt(D2);
-    jacobian->topRows<3>() += g * dn;
-    jacobian->bottomRows<3>() += c.cross(g) * dn;
+  constexpr int kBlock = 64;
+  double excess[kBlock];  // n_up^2 - D^2: negative inside the band
+  for (int start = 0; start < n; start += kBlock) {
+    const int count = std::min(kBlock, n - start);
+    StraddleExcess(mesh, start, count, U, w, up, excess);
+    for (int i = 0; i < count; ++i) {
+      if (!(excess[i] < 0.0)) [[likely]] continue;
+      const int e = start + i;
+      const Vec3<double> c(cx[e], cy[e], cz[e]);
+      const Vec3<double> u = U + w.cross(c);
+      const Vec3<double> nv = u.cross(c);
+      const double s2 = u.squaredNorm(), n2 = nv.squaredNorm(), cc = c.squaredNorm();
+      if (!(n2 > r2 * cc * s2)) continue;  // no defined lift direction
+      const double n_up = nv.dot(up);
+      const double D2 = LiftStraddleWidth2(mesh, e, U, w, up);
+      // The generic loop's exact tests: inside the band, with an up side.
+      if (!(n_up * n_up < D2) || !(n_up * n_up > r2 * n2)) continue;
+      const double s = n_up < 0 ? -1.0 : 1.0;
+      const double D = std::sqrt(D2);
+      const double x = n_up / D;
+      const double r = 0.5 * x * (3.0 - x * x);
+      const double inv_n = 1.0 / std::sqrt(n2);
+      const double k = A[e] * s2 * inv_n;
+      const Vec3<double> G = k * nv;
+      sums->lift_n += (r - s) * G;
+      sums->lift_cn += c.cross((r - s) * G);
+      if (jacobian == nullptr) continue;
+      // dG/du
+      const Vec3<double> p = c.cross(nv);
+      const Vec3<double> m = (2.0 * A[e] * inv_n) * u - (k * inv_n * inv_n) * p;
+      const Eigen::Matrix3d Kc = skew(c);
+      const Eigen::Matrix3d dG_du = nv * m.transpose() + k * Kc.transpose();
+      // dn_up and dD over (U, w, up)
+      const double up_c = up.dot(c), w_c = w.dot(c);
+      Eigen::Matrix<double, 1, 9> dn_up;
+      dn_up.segment<3>(0) = c.cross(up).transpose();
+      dn_up.segment<3>(3) = (c * up_c - cc * up).transpose();
+      dn_up.segment<3>(6) = nv.transpose();
+      const Vec3<double> N(Nx[e], Ny[e], Nz[e]);
+      Vec3<double> g = up.cross(U) + w * up_c + up * w_c - 2.0 * up_w * c;
+      g -= g.dot(N) * N;
+      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+      Eigen::Matrix<double, 3, 9> dgrad;
+      dgrad.block<3, 3>(0, 0) = skew(up);
+      dgrad.block<3, 3>(0, 3) = up_c * I + up * c.transpose() - 2.0 * c * up.transpose();
+      dgrad.block<3, 3>(0, 6) =
+          -skew(U) + w * c.transpose() + w_c * I - 2.0 * c * w.transpose();
+      // D = b sqrt(A) |g_perp|, so dD = D g^T dgrad / |g|^2 (g is g_perp).
+      const Eigen::Matrix<double, 1, 9> dD = (D / g.squaredNorm()) * g.transpose() * dgrad;
+      const Eigen::Matrix<double, 1, 9> dr = (1.5 * (1.0 - x * x) / D) * (dn_up - x * dD);
+      Eigen::Matrix<double, 3, 9> dh;
+      dh.block<3, 3>(0, 0) = (r - s) * dG_du;
+      dh.block<3, 3>(0, 3) = (r - s) * dG_du * Kc.transpose();
+      dh.block<3, 3>(0, 6).setZero();
+      dh += G * dr;
+      jacobian->topRows<3>() += dh;
+      jacobian->bottomRows<3>() += Kc * dh;
+    }
   }
 }
 

@@ -47,11 +47,10 @@ class BoundHitCallback : public ceres::IterationCallback {
 // 0.25), each lowering chi2 by less than 0.02, so the estimates move by
 // about 0.1 sigma or less per step. Ceres' own tests are relative to the cost
 // and the parameters; on noisy data (chi2 of order the number of residuals)
-// they keep the solver chasing changes far below the noise. On a spinning
-// disc they cannot even be met: the paper's lift flips make chi2 itself
-// rough by about 0.01-0.05 (1e-5 m jumps in every point), and past that the
-// solver only trades noise (docs/MODEL_NOTES.md). Only when cost > 1:
-// noise-free data (cost -> 0) still converge to Ceres' tolerances.
+// they keep the solver chasing changes far below the noise (and with the
+// centroid lift sign, chi2 itself is rough by 0.01-0.05 on a spinning disc;
+// docs/MODEL_NOTES.md). Only when cost > 1: noise-free data (cost -> 0)
+// still converge to Ceres' tolerances.
 class NegligibleProgressCallback : public ceres::IterationCallback {
  public:
   static constexpr double kCostChange = 1e-2;  // cost = chi2 / 2
@@ -297,10 +296,10 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   }
 
   // Prism bodies fly on fixed steps in a fit (unless their scenario sets a
-  // step): on a spinning disc the paper's lift flips make the adaptive
-  // controller's accept/reject sequence change with tiny parameter changes,
-  // which moves the flight by ~1e-4 m and leaves the solver chasing noise;
-  // on fixed steps the jumps are ~1e-6 m. The step is 4 ms, or less so that
+  // step): on a spinning disc the adaptive controller's accept/reject
+  // sequence changes with tiny parameter changes, a discrete decision that
+  // leaves the solver chasing noise; on fixed steps the flight is a smooth
+  // function of the parameters (with the cell-average lift sign). The step is 4 ms, or less so that
   // the disc turns at most 0.4 rad per step: against 0.25 ms steps that
   // moves the paper's F1 and F2 landings by 46 and 62 um and a 2 s track at
   // 27 fps by 27 um RMS (docs/MODEL_NOTES.md).
@@ -318,7 +317,6 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     if (copy.scenario.options.integrator.fixed_step <= 0.0) {
       copy.scenario.options.integrator.fixed_step = FitStepFor(copy.scenario);
     }
-    copy.scenario.options.lift_derivative = LiftDerivative::kContinuum;
     flights[k].flight = &copy;
   }
 
@@ -467,9 +465,8 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     if (variable_coef) options.linear_solver_ordering = ordering;
   };
   options.max_num_iterations = settings.max_iterations;
-  // The paper's lift law makes a spinning disc's flight piecewise smooth with
-  // jumps of about 1e-6 m (docs/MODEL_NOTES.md): tighter tolerances only
-  // chase that noise.
+  // Tighter tolerances only chase rounding and, on adaptive steps, the
+  // controller's discrete decisions (docs/MODEL_NOTES.md).
   options.function_tolerance = 1e-9;
   options.gradient_tolerance = 1e-12;
   options.parameter_tolerance = 1e-8;
@@ -1027,7 +1024,14 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   const auto sanitize = [](double v) {
     return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
   };
+  // How prism cells on the lift's flip line are treated (per scenario).
+  std::string lift_sign_name;
+  for (const FlightRef& f : flights) {
+    const std::string name = LiftSignName(f.flight->scenario.coefficients.lift_sign);
+    lift_sign_name = lift_sign_name.empty() || lift_sign_name == name ? name : "mixed";
+  }
   j["model"] = {{"magnus_law", MagnusLawName(law)},
+                {"lift_sign", lift_sign_name},
                 {"aic", out.aic},
                 {"bic", out.bic},
                 {"chi2", out.chi2},

@@ -309,11 +309,9 @@ void CheckJetAgainstCentralDifferences(Scenario s) {
   }
 }
 
-// The frisbee here does not spin: with spin, cells keep crossing the line
-// where their lift's "up" side flips (paper eq. 4), which makes the landing
-// point piecewise smooth with jumps of about 1e-6 m, below which no central
-// difference can resolve a derivative (docs/MODEL_NOTES.md). Lift, drag and
-// Magnus (through a transverse spin) are all exercised.
+// A frisbee with a slow transverse spin and none about its axis: lift, drag
+// and Magnus are all exercised while few cells cross the flip line (the
+// spinning one is below).
 Scenario SmoothFrisbee() {
   Scenario s = Frisbee();
   s.launch.spin = Vec3<double>(0, 3.0, 0);
@@ -326,31 +324,27 @@ TEST(FlightDerivatives, FrisbeeLandingJetMatchesCentralDifferences) {
   CheckJetAgainstCentralDifferences(s);
 }
 
-TEST(FlightDerivatives, SpinningFrisbeeJetIsWithinTheLiftFlipNoise) {
-  // With the paper's spin the Jet derivative is that of the smooth piece; it
-  // agrees with a wide central difference to the size of the flip jumps.
+// With the paper's spin (108 rad/s) cells keep crossing the flip line; with
+// the cell-average sign the landing is still a smooth function of the
+// inputs, and the Jets match central differences to 1e-5 like the rest.
+// (With the centroid's sign this test could only ask for 2% against one
+// wide difference.)
+TEST(FlightDerivatives, SpinningFrisbeeLandingJetMatchesCentralDifferences) {
   Scenario s = Frisbee();
   s.options.integrator.fixed_step = 2e-3;
-  using Jet = ceres::Jet<double, 5>;
-  Jet pj[5] = {Jet(0.03, 0), Jet(0.085, 1), Jet(0.01, 2), Jet(7.0, 3),
-               Jet(11 * kDeg, 4)};
-  const FlightSample<Jet> land = LandingOf<Jet>(s, pj);
-  const double h = 1e-3;
-  double pp[5] = {0.03 + h, 0.085, 0.01, 7.0, 11 * kDeg};
-  double pm[5] = {0.03 - h, 0.085, 0.01, 7.0, 11 * kDeg};
-  const double fd = (LandingOf<double>(s, pp).p_W[0] - LandingOf<double>(s, pm).p_W[0]) / (2 * h);
-  EXPECT_NEAR(land.p_W[0].v[0], fd, 0.02 * std::abs(fd));
+  CheckJetAgainstCentralDifferences(s);
 }
 
-// The continuum lift derivative (wrench.h, what fits use) against wide
-// central differences, on the paper's 1056-cell frisbee spinning at 108
-// rad/s: every column of the 2 s track at 27 fps (positions, 162 numbers)
-// for cd, cl, cm, speed, pitch and the spin. A difference over 1% of a
-// value moves the flip line across many cells, so it measures the slope a
-// solver sees. Measured: the continuum derivative within 0.8% of it (the
-// spin; 0.3% and less for the rest), the exact piecewise one off by 16%
-// (the spin) and 6% (cd).
-TEST(FlightDerivatives, ContinuumLiftDerivativeIsTheSlopeOverWideDifferences) {
+// The lift's sign on the paper's 1056-cell frisbee spinning at 108 rad/s,
+// over a 2 s track at 27 fps (positions, 162 numbers), for cd, cl, cm,
+// speed, pitch and the spin. With the cell-average sign (the default) the
+// flight is a continuous function of its inputs and the Jets are its exact
+// derivative: they agree with central differences over 1e-2 and over 1e-5
+// of each value (measured 4e-4 and 4e-7 at worst, the spin). With the centroid's sign the flight jumps as the flip line
+// crosses centroids; the Jets give the derivative of one smooth piece and
+// miss the slope over a solver's step (1% of a value) by up to 16%: the
+// test checks that it can tell the two apart.
+TEST(FlightDerivatives, CellAverageLiftDerivativeIsTheSlopeAtEveryScale) {
   Scenario s = LoadScenario(PaperDir() + "/F2.json");
   s.coefficients.cm = 0.01;
   s.options.integrator.fixed_step = 4e-3;
@@ -362,7 +356,7 @@ TEST(FlightDerivatives, ContinuumLiftDerivativeIsTheSlopeOverWideDifferences) {
   using Jet = ceres::Jet<double, N>;
   const double p0[N] = {s.coefficients.cd, s.coefficients.cl, s.coefficients.cm,
                         s.launch.speed,    s.launch.pitch,    s.launch.spin[2]};
-  auto track = [&](const auto* p, LiftDerivative how) {
+  auto track = [&](const auto* p, LiftSign sign) {
     using T = std::remove_cvref_t<decltype(p[0])>;
     FlightModel<T> model;
     model.body = &s.body;
@@ -370,49 +364,55 @@ TEST(FlightDerivatives, ContinuumLiftDerivativeIsTheSlopeOverWideDifferences) {
     model.coefficients.cd = p[0];
     model.coefficients.cl = p[1];
     model.coefficients.cm = p[2];
+    model.coefficients.lift_sign = sign;
     model.air = s.air.cast<T>();
     model.gravity = s.gravity.cast<T>();
     LaunchConditions<T> launch = s.launch.cast<T>();
     launch.speed = p[3];
     launch.pitch = p[4];
     launch.spin[2] = p[5];
-    FlightOptions options = s.options;
-    options.lift_derivative = how;
     std::vector<T> t(times.begin(), times.end());
-    return SimulateFlight(model, launch, options, t).samples;
+    return SimulateFlight(model, launch, s.options, t).samples;
   };
   Jet pj[N];
   for (int i = 0; i < N; ++i) pj[i] = Jet(p0[i], i);
-  const auto continuum = track(pj, LiftDerivative::kContinuum);
-  const auto piecewise = track(pj, LiftDerivative::kPiecewise);
+  const auto average = track(pj, LiftSign::kCellAverage);
+  const auto centroid = track(pj, LiftSign::kCentroid);
   const char* names[N] = {"cd", "cl", "cm", "speed", "pitch", "spin"};
-  double worst_piecewise = 0.0;
-  for (int i = 0; i < N; ++i) {
-    const double h = 1e-2 * std::abs(p0[i]);
+  // Relative RMS difference between a Jet column and central differences.
+  auto miss = [&](const auto& jets, int i, double relative_step, LiftSign sign) {
+    const double h = relative_step * std::abs(p0[i]);
     double pp[N], pm[N];
     std::copy(p0, p0 + N, pp);
     std::copy(p0, p0 + N, pm);
     pp[i] += h;
     pm[i] -= h;
-    const auto a = track(pp, LiftDerivative::kPiecewise);
-    const auto b = track(pm, LiftDerivative::kPiecewise);
-    double fd2 = 0, ec = 0, ep = 0;
+    const auto a = track(pp, sign);
+    const auto b = track(pm, sign);
+    double fd2 = 0, e2 = 0;
     for (std::size_t k = 0; k < times.size(); ++k) {
       for (int j = 0; j < 3; ++j) {
         const double fd = (a[k].p_W[j] - b[k].p_W[j]) / (2 * h);
         fd2 += fd * fd;
-        ec += std::pow(continuum[k].p_W[j].v[i] - fd, 2);
-        ep += std::pow(piecewise[k].p_W[j].v[i] - fd, 2);
+        e2 += std::pow(jets[k].p_W[j].v[i] - fd, 2);
       }
     }
-    const double rel_c = std::sqrt(ec / fd2), rel_p = std::sqrt(ep / fd2);
-    std::printf("[ slope ] %-5s continuum %.2e piecewise %.2e (relative)\n", names[i],
-                rel_c, rel_p);
-    EXPECT_LT(rel_c, 0.015) << names[i];
-    worst_piecewise = std::max(worst_piecewise, rel_p);
+    return std::sqrt(e2 / fd2);
+  };
+  double worst_centroid = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const double wide = miss(average, i, 1e-2, LiftSign::kCellAverage);
+    const double narrow = miss(average, i, 1e-5, LiftSign::kCellAverage);
+    const double c = miss(centroid, i, 1e-2, LiftSign::kCentroid);
+    std::printf("[ slope ] %-5s cell average: %.2e (1e-2) %.2e (1e-5); centroid %.2e\n",
+                names[i], wide, narrow, c);
+    // Measured: 4e-4 (spin) and 3e-5 or less over 1e-2; 4e-7 or less over
+    // 1e-5, where the centroid sign's differences are jumps.
+    EXPECT_LT(wide, 2e-3) << names[i];
+    EXPECT_LT(narrow, 1e-5) << names[i];
+    worst_centroid = std::max(worst_centroid, c);
   }
-  // Without the flip term the slope is missed: the test can tell.
-  EXPECT_GT(worst_piecewise, 0.05);
+  EXPECT_GT(worst_centroid, 0.05);
 }
 
 TEST(FlightDerivatives, SpinningBallLandingJetMatchesCentralDifferences) {

@@ -4,10 +4,9 @@
 // projection must give the derivative of what the functor computes.
 //
 // Fixed integrator steps, so that the function differentiated is one fixed
-// discrete method and central differences see a smooth function. The disc
-// spins slowly: with the paper's spin its cells keep crossing the lift flip
-// (eq. 4), which makes the flight piecewise smooth with jumps of about 1e-6 m
-// that no central difference can see through (docs/MODEL_NOTES.md).
+// discrete method and central differences see a smooth function. Discs fly
+// slowly spinning and at the paper's spin; with the cell-average lift sign
+// both are smooth (docs/MODEL_NOTES.md).
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
@@ -68,6 +67,16 @@ Scenario SlowDisc() {
   // comparison cannot check (Jets give 1e-15, differences 0 or 1e-8).
   s.air.wind = Vec3<double>(1.0, -0.6, 0.2);
   s.options.integrator.fixed_step = kFixedStep;
+  return s;
+}
+
+// The same disc at the paper's 108 rad/s about its axis. With the
+// cell-average lift sign (the default) its cells cross the flip line
+// smoothly and Ridders' differences agree with the Jets; with the centroid's
+// sign they picked up jumps (relative errors up to 2, see SlowDisc).
+Scenario SpinningDisc() {
+  Scenario s = SlowDisc();
+  s.launch.spin = Vec3<double>(0.4, 3.0, 108.0);
   return s;
 }
 
@@ -185,7 +194,8 @@ std::vector<PointObservation> OffsetPoints(const Scenario& s, double t0) {
   return p;
 }
 
-void CheckWorldPoints(const Scenario& s, MagnusLaw law, const std::string& what) {
+void CheckWorldPoints(const Scenario& s, MagnusLaw law, const std::string& what,
+                      double precision = kPrecision) {
   // t0 = 0.04 and a first point 0.1 s after it; the t0 derivative is that
   // of the sample times.
   const double t0 = 0.04;
@@ -193,7 +203,7 @@ void CheckWorldPoints(const Scenario& s, MagnusLaw law, const std::string& what)
       &s, law, OffsetPoints(s, t0), nullptr, nullptr));
   EXPECT_EQ(cost->num_residuals(), 36);
   const Blocks b(s, t0);
-  ExpectGradientsMatch(*cost, b.ptrs, 2, what);
+  ExpectGradientsMatch(*cost, b.ptrs, 2, what, precision);
 }
 
 TEST(GradientChecker, WorldPointResidualBallPaperLaw) {
@@ -206,6 +216,14 @@ TEST(GradientChecker, WorldPointResidualBallLinearLaw) {
 
 TEST(GradientChecker, WorldPointResidualSlowDisc) {
   CheckWorldPoints(SlowDisc(), MagnusLaw::kPaper, "world points, slowly spinning disc");
+}
+
+// Precision 5e-5: measured 2.2e-5 at worst (the cd column). The weight is
+// continuously differentiable but its second derivative jumps where a cell
+// enters the band, which Ridders' extrapolation does not expect.
+TEST(GradientChecker, WorldPointResidualSpinningDisc) {
+  CheckWorldPoints(SpinningDisc(), MagnusLaw::kPaper, "world points, spinning disc",
+                   5e-5);
 }
 
 // A point measured before the launch (t < t0) is p0 + v0 (t - t0).

@@ -116,32 +116,29 @@ FitResult DiscRecovery(double fixed_step, double tolerance,
   return r;
 }
 
-// The paper's lift law (eq. 4) flips the horizontal part of a cell's lift
-// where n_e . z changes sign, and a spinning disc's cells cross that line
-// twice per revolution: the force is discontinuous in time and in every
-// parameter. With fixed steps the flight is piecewise smooth with jumps of
-// about 1e-6 m (docs/MODEL_NOTES.md), so the least-squares surface is rough
-// and the solver ends in whichever ripple its path leads to: measured 3.0e-6
-// on cm (0.001 sigma of a 5 mm track), 3e-7 and less on the rest, with 0.6
-// um RMS left in the points; an earlier solver path ended at 7e-7. 5e-6 is
-// what this 72-cell disc allows; the non-spinning disc and the balls reach
-// the 1e-6 (below).
+// The lift law (eq. 4) flips the horizontal part of a cell's lift where
+// n_e . z changes sign, and a spinning disc's cells cross that line twice
+// per revolution. With the cell-average sign (the default) a cell on the
+// line gets a fraction of each side, so on fixed steps the flight is a
+// smooth function of the parameters and noise-free data are fitted to the
+// issue's 1e-6 (measured: 3e-8 and less, 2.5e-9 m RMS left in the points).
+// With the centroid's sign this test reached only 3e-6: the surface was
+// rough with jumps of about 1e-6 m (docs/MODEL_NOTES.md).
 TEST(SyntheticRecovery, SpinningDiscFixedSteps) {
-  DiscRecovery(1e-3, 5e-6, "disc (fixed 1 ms)");
+  DiscRecovery(1e-3, kRecovery, "disc (fixed 1 ms)");
 }
 
-// With the default adaptive integrator the same flight is far rougher: a
-// relative change of 1e-9 in cd changes the pattern of rejected steps (227
-// rejected beside 397 accepted in 1 s; 23 and none without spin), and the
-// position at 1 s jumps by 1e-4 to 4e-4 m (measured on this
-// 72-cell disc, and 1.5e-4 to 2e-4 m on the paper's 1056-cell one), 100 times
-// the 1e-6 m that docs/MODEL_NOTES.md states. Noise-free data are then fitted
-// to about 1e-4 relative only, which is what this test asserts (with a
-// margin): 1e-6 cannot be reached, and a tighter assertion would test luck.
+// With the default adaptive integrator the flight is rougher: the pattern
+// of rejected steps is a discrete decision that a small change of any
+// parameter can change. Measured on this 72-cell disc: 2.2e-5 relative at
+// worst (cm), 1e-6 m RMS left in the points; with the centroid's sign it
+// was about 1e-4, with jumps of 1e-4 m at 1 s. The test asserts 10 times
+// the measured error: 1e-6 cannot be reached on adaptive steps, which is why
+// fits fly prism bodies on fixed steps.
 TEST(SyntheticRecovery, SpinningDiscAdaptiveSteps) {
-  const FitResult r = DiscRecovery(0.0, 2e-3, "disc (adaptive)");
+  const FitResult r = DiscRecovery(0.0, 2e-4, "disc (adaptive)");
   // The misfit of noise-free data is the roughness, not zero.
-  EXPECT_LT(r.flight_residuals.at(0).rms_points_m, 5e-4);
+  EXPECT_LT(r.flight_residuals.at(0).rms_points_m, 2e-5);
 }
 
 // (b') The same disc without spin: no Magnus force and no cell crossing the

@@ -16,16 +16,29 @@ const char* MagnusLawName(MagnusLaw law);  // "paper" or "linear"
 // Parses "paper" / "linear"; returns false otherwise.
 bool ParseMagnusLaw(const std::string& name, MagnusLaw* law);
 
+// Which side of the flip line a prism cell's lift takes (eq. 4: lift never
+// points down; MODEL.md section 4, docs/MODEL_NOTES.md "A cell on the flip
+// line"). `kCentroid` is the literal per-element rule: the sign of n_e . z at
+// the centroid, which jumps as the line crosses the centroid. `kCellAverage`
+// (the default) averages the sign over the cell's area, linearised across
+// the line: a cell the line cuts gets the fraction of lift of each side, so
+// the flight is a continuous function of its inputs.
+enum class LiftSign { kCellAverage, kCentroid };
+
+const char* LiftSignName(LiftSign sign);  // "cell_average" or "centroid"
+bool ParseLiftSign(const std::string& name, LiftSign* sign);
+
 template <typename T>
 struct Coefficients {
   T cd = T(0);  // elemental drag
   T cl = T(0);  // elemental lift (prism cells only)
   T cm = T(0);  // Magnus
   MagnusLaw magnus_law = MagnusLaw::kPaper;
+  LiftSign lift_sign = LiftSign::kCellAverage;
 
   template <typename U>
   Coefficients<U> cast() const {
-    return Coefficients<U>{U(cd), U(cl), U(cm), magnus_law};
+    return Coefficients<U>{U(cd), U(cl), U(cm), magnus_law, lift_sign};
   }
 };
 

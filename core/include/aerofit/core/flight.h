@@ -29,9 +29,6 @@ struct FlightOptions {
   EventSpec event;
   double max_time = 30.0;  // s
   IntegratorOptions integrator;
-  // How Jets differentiate a prism body's lift flips (wrench.h; it sets the
-  // model's for the flight); fits set kContinuum.
-  LiftDerivative lift_derivative = LiftDerivative::kPiecewise;
 };
 
 // A state in the toolkit's output convention: angular velocity in G.
@@ -135,13 +132,11 @@ FlightSample<T> RefineEvent(const Stepper& stepper, double t0, int i,
 // derivatives (a video time offset); samples after the end of the flight
 // come back with valid = false.
 template <typename T>
-FlightResult<T> SimulateFlight(const FlightModel<T>& model_in,
+FlightResult<T> SimulateFlight(const FlightModel<T>& model,
                                const LaunchConditions<T>& launch,
                                const FlightOptions& options,
                                const std::vector<T>& sample_times = {}) {
   using Vector = StateVector<T>;
-  FlightModel<T> model = model_in;
-  model.lift_derivative = options.lift_derivative;
   FlightResult<T> result;
   result.samples.resize(sample_times.size());
   std::vector<int> order(sample_times.size());

@@ -42,13 +42,46 @@ struct ElementSums {
   Vec3<T> lift_n = Vec3<T>::Zero(), lift_cn = Vec3<T>::Zero();
 };
 
+// The half-width D of the band around a prism cell's flip line, squared.
+// n_up = z . (u x c) changes sign on the line; as a function of the position
+// c in the cell's plane (normal N), with up = z_G in the body frame,
+//   grad_c n_up = up x U + w (up . c) + up (w . c) - 2 c (up . w),
+// and the line lies at distance |n_up| / |grad_perp| from the centroid. A
+// cell of side sqrt(A) whose centroid is that close has the fraction
+// 1/2 + n_up / (|grad_perp| sqrt(A)) of its area on the positive side, so
+// its area-averaged sign is about x = n_up / D with D = kCellAverageBand
+// sqrt(A) |grad_perp| (kCellAverageBand = 1/2). A round cell's fraction grows
+// with the chord, which vanishes at the cell's edge; the weight used,
+// x (3 - x^2) / 2 for |x| < 1 and sign(x) outside, has that profile (its
+// slope is 3/2 (1 - x^2)). It keeps the flight continuously differentiable,
+// which a solver and a central difference both need.
+constexpr double kCellAverageBand = 0.5;
+template <typename T>
+inline T LiftStraddleWidth2(const ElementMesh& mesh, int e, const Vec3<T>& U,
+                            const Vec3<T>& w, const Vec3<T>& up) {
+  const double c0 = mesh.cx[e], c1 = mesh.cy[e], c2 = mesh.cz[e];
+  const T up_c = up[0] * c0 + up[1] * c1 + up[2] * c2;
+  const T w_c = w[0] * c0 + w[1] * c1 + w[2] * c2;
+  const T up_w = up[0] * w[0] + up[1] * w[1] + up[2] * w[2];
+  T g0 = (up[1] * U[2] - up[2] * U[1]) + w[0] * up_c + up[0] * w_c - 2.0 * up_w * c0;
+  T g1 = (up[2] * U[0] - up[0] * U[2]) + w[1] * up_c + up[1] * w_c - 2.0 * up_w * c1;
+  T g2 = (up[0] * U[1] - up[1] * U[0]) + w[2] * up_c + up[2] * w_c - 2.0 * up_w * c2;
+  const T gN = g0 * mesh.nx[e] + g1 * mesh.ny[e] + g2 * mesh.nz[e];
+  g0 -= gN * mesh.nx[e];
+  g1 -= gN * mesh.ny[e];
+  g2 -= gN * mesh.nz[e];
+  return (kCellAverageBand * kCellAverageBand * mesh.area[e]) *
+         (g0 * g0 + g1 * g1 + g2 * g2);
+}
+
 // The element loop (the hot path). U = R^T (v - wind) and w = w_B in the body
 // frame; up = R^T z_G, the world vertical in the body frame (lift never points
 // down). `with_lift` is true for prism cells.
 template <typename T>
 inline void AccumulateElements(const ElementMesh& mesh, const Vec3<T>& U,
                                const Vec3<T>& w, const Vec3<T>& up,
-                               bool with_lift, ElementSums<T>* sums) {
+                               bool with_lift, ElementSums<T>* sums,
+                               LiftSign lift_sign = LiftSign::kCellAverage) {
   using std::sqrt;
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
@@ -98,9 +131,19 @@ inline void AccumulateElements(const ElementMesh& mesh, const Vec3<T>& U,
     const bool has_lift =
         n2 > T(kDegenerateRatio * kDegenerateRatio * c2) * s2 &&
         n_up * n_up > T(kDegenerateRatio * kDegenerateRatio) * n2;
-    const T safe_n2 = has_lift ? n2 : T(1);
-    const T sign = n_up < T(0) ? T(-1) : T(1);
-    const T k = has_lift ? T(A[e] * s2 * sign / sqrt(safe_n2)) : T(0);
+    T sign = has_lift ? (n_up < T(0) ? T(-1) : T(1)) : T(0);
+    const bool direction = n2 > T(kDegenerateRatio * kDegenerateRatio * c2) * s2;
+    // A cell that has no "up" side (has_lift false) keeps no lift: the band
+    // weight's limit there is 0 too, and it keeps face-on flow symmetric.
+    if (lift_sign == LiftSign::kCellAverage && has_lift) {
+      const T D2 = LiftStraddleWidth2(mesh, e, U, w, up);
+      if (n_up * n_up < D2) {
+        const T x = n_up / sqrt(D2);
+        sign = T(0.5) * x * (T(3) - x * x);  // CellAverageWeight
+      }
+    }
+    const T safe_n2 = direction ? n2 : T(1);
+    const T k = direction ? T(A[e] * s2 * sign / sqrt(safe_n2)) : T(0);
     ln0 += k * nx;
     ln1 += k * ny;
     ln2 += k * nz;
@@ -129,38 +172,22 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                 bool with_lift, ElementSums<double>* sums,
                                 ElementJacobian* jacobian);
 
-// The part of the lift sums' derivative that the per-cell formula misses:
-// each prism cell's lift flips sign where n_up = up . n crosses 0 (eq. 4),
-// and where a parameter moves that flip line across the disc, the sums
-// change by whole cells' lifts. The exact derivative of the discrete sum is
-// blind to that (sign' = 0 between flips), yet on a spinning disc it shapes
-// how the flight responds to cd, the spin and the launch angle over any
-// step a solver takes (measured: up to 16% of a Jacobian column). This term
-// is the derivative of the sum's continuum limit instead: a cell within a
-// band |n_up| < D = band |grad_c n_up| sqrt(A) of the flip line (grad in the
-// cell's plane) counts as partly flipped, sign ~ n_up / D, which adds
-// g (d n_up / d input) / D with g the cell's lift for sign +1. In the mean
-// over where the line falls this is the continuum's boundary term for any
-// band width; a narrow band follows a curved, moving line better (the
-// line is a circle through the disc's centre, tangent to outer rings).
-// Rows lift_n, lift_cn (3 each); columns U, w, up (3 each). Values are not
-// touched: they stay the paper's. (docs/MODEL_NOTES.md, "The lift flip and
-// the derivative a fit needs".)
-using LiftFlipJacobian = Eigen::Matrix<double, 6, 9>;
-void AccumulateLiftFlipJacobian(const ElementMesh& mesh, const Vec3<double>& U,
-                                const Vec3<double>& w, const Vec3<double>& up,
-                                double band, LiftFlipJacobian* jacobian);
-// The band half-width in units of sqrt(A_e). Measured on a 2 s spinning
-// frisbee track (22 x 48 cells, 2 ms steps), Jacobian columns against wide
-// central differences: 0.1 gives <= 0.5% in every column, 1.0 up to 2.6%
-// (spin), 4.0 up to 7%; without the term, 16%; 0.03 is noisier again.
-// (FlightDerivatives.ContinuumLiftDerivativeIsTheSlopeOverWideDifferences.)
-constexpr double kLiftFlipBand = 0.1;
-
-// How Jets differentiate the lift of prism cells: `kPiecewise` is the exact
-// derivative of the discrete sum between flips; `kContinuum` adds the flip
-// term above (what fits use: it is the slope over a solver's step).
-enum class LiftDerivative { kPiecewise, kContinuum };
+// The cell-average correction (LiftSign::kCellAverage) to the sums of
+// AccumulateElementsDouble / AccumulateElementsJacobian, which use the
+// centroid's sign: for each prism cell within the band |n_up| < D of its flip
+// line (LiftStraddleWidth2), the lift G = A |u|^2 n/|n| gets the weight
+// r = x (3 - x^2)/2, x = n_up/D, instead of +-1, so lift_n += (r - sign) G
+// and lift_cn += c x that. Few cells are in the band: it is found with one cheap pass over all.
+// With `jacobian`, also the correction's derivative: rows lift_n, lift_cn
+// (3 each); columns U, w, up (3 each): the centroid-sign Jacobian holds the
+// sign constant, and the weight's derivative is d(n_up/D), which depends on
+// the orientation through up as well (docs/MODEL_NOTES.md, "A cell on the
+// flip line").
+using LiftStraddleJacobian = Eigen::Matrix<double, 6, 9>;
+void AccumulateLiftStraddle(const ElementMesh& mesh, const Vec3<double>& U,
+                            const Vec3<double>& w, const Vec3<double>& up,
+                            ElementSums<double>* sums,
+                            LiftStraddleJacobian* jacobian);
 
 // A ceres::Jet-like scalar over double: value `a`, derivative vector `v`.
 template <typename T>
@@ -176,10 +203,12 @@ template <typename T>
 inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
                            const Vec3<T>& w, const Vec3<T>& up,
                            ElementSums<T>* sums,
-                           LiftDerivative lift_derivative = LiftDerivative::kPiecewise) {
+                           LiftSign lift_sign = LiftSign::kCellAverage) {
   const bool with_lift = mesh.family == ElementFamily::kPrism;
+  const bool straddle = with_lift && lift_sign == LiftSign::kCellAverage;
   if constexpr (std::is_same_v<T, double>) {
     AccumulateElementsDouble(mesh, U, w, up, with_lift, sums);
+    if (straddle) AccumulateLiftStraddle(mesh, U, w, up, sums, nullptr);
   } else if constexpr (FirstOrderJet<T>) {
     using Derivative = std::remove_cvref_t<decltype(std::declval<T>().v)>;
     constexpr int N = Derivative::RowsAtCompileTime;
@@ -193,9 +222,9 @@ inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
       din.row(3 + i) = w[i].v.transpose();
     }
     Eigen::Matrix<double, 12, N> dout = J * din;
-    if (with_lift && lift_derivative == LiftDerivative::kContinuum) {
-      LiftFlipJacobian F;
-      AccumulateLiftFlipJacobian(mesh, Ud, wd, upd, kLiftFlipBand, &F);
+    if (straddle) {
+      LiftStraddleJacobian F;
+      AccumulateLiftStraddle(mesh, Ud, wd, upd, &sd, &F);
       Eigen::Matrix<double, 9, N> din9(9, U[0].v.size());
       din9.template topRows<6>() = din;
       for (int i = 0; i < 3; ++i) din9.row(6 + i) = up[i].v.transpose();
@@ -214,7 +243,7 @@ inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
       }
     }
   } else {
-    AccumulateElements(mesh, U, w, up, with_lift, sums);
+    AccumulateElements(mesh, U, w, up, with_lift, sums, lift_sign);
   }
 }
 
@@ -266,8 +295,6 @@ struct FlightModel {
   Coefficients<T> coefficients;
   Air<T> air;
   Vec3<T> gravity = Vec3<T>(T(0), T(0), T(-kStandardGravity));
-  // Only matters for Jets on prism bodies (see LiftDerivative).
-  LiftDerivative lift_derivative = LiftDerivative::kPiecewise;
 };
 
 // The total force in G and moment in B, for the equations of motion.
@@ -284,7 +311,7 @@ void ComputeWrench(const FlightModel<T>& model, const Vec3<T>& v_W,
   const Vec3<T> V_B = R_WB.transpose() * V_W;
   const Vec3<T> up_B = R_WB.row(2).transpose();
   ElementSums<T> sums;
-  ElementSumsFor(mesh, V_B, w_B, up_B, &sums, model.lift_derivative);
+  ElementSumsFor(mesh, V_B, w_B, up_B, &sums, coef.lift_sign);
   const T kd = T(-0.5) * rho * coef.cd;
   const T kl = T(0.5) * rho * coef.cl;
   // Magnus is computed in B too: the same vector, rotated with the rest.
@@ -305,7 +332,7 @@ WrenchTerms<T> ComputeWrenchTerms(const FlightModel<T>& model,
   const Vec3<T> V_B = R_WB.transpose() * (v_W - model.air.wind);
   const Vec3<T> up_B = R_WB.row(2).transpose();
   ElementSums<T> sums;
-  ElementSumsFor(mesh, V_B, w_B, up_B, &sums, model.lift_derivative);
+  ElementSumsFor(mesh, V_B, w_B, up_B, &sums, coef.lift_sign);
   const T kd = T(-0.5) * rho * coef.cd;
   const T kl = T(0.5) * rho * coef.cl;
   WrenchTerms<T> terms;
