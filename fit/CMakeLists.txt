@@ -1,4 +1,5 @@
 add_library(aerofit_fit
+  src/cached_cost_function.cc
   src/fit_problem.cc
   src/invariance.cc
   src/statistics.cc

@@ -20,6 +20,7 @@
 #include "aerofit/fit/launch_prior_residual.h"
 #include "aerofit/fit/pixel_residual.h"
 #include "aerofit/fit/world_point_residual.h"
+#include "cached_cost_function.h"
 
 namespace aerofit {
 namespace {
@@ -346,7 +347,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       auto w = std::make_shared<ResidualWeights>(f.endpoints.size());
       auto* functor = new EndpointResidual(&f.scenario, law, f.endpoints, w, counter);
       residual_refs.push_back({problem.AddResidualBlock(
-                                   MakeCost(functor, settings.numeric_diff),
+                                   new CachedCostFunction(MakeCost(functor, settings.numeric_diff), w),
                                    nullptr, cb, lb),
                                static_cast<int>(k), ResidualRef::kEndpoints, w,
                                EndpointMap(f.endpoints)});
@@ -355,7 +356,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       auto w = std::make_shared<ResidualWeights>(f.points.size());
       auto* functor = new WorldPointResidual(&f.scenario, law, f.points, w, counter);
       residual_refs.push_back({problem.AddResidualBlock(
-                                   MakeCost(functor, settings.numeric_diff),
+                                   new CachedCostFunction(MakeCost(functor, settings.numeric_diff), w),
                                    nullptr, cb, lb),
                                static_cast<int>(k), ResidualRef::kPoints, w,
                                ObservationMap(static_cast<int>(f.points.size()), 3)});
@@ -365,7 +366,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       auto* functor = new PixelResidual(&f.scenario, law, &flights[k].file->cameras,
                                         f.pixels, w, counter);
       residual_refs.push_back({problem.AddResidualBlock(
-                                   MakeCost(functor, settings.numeric_diff),
+                                   new CachedCostFunction(MakeCost(functor, settings.numeric_diff), w),
                                    nullptr, cb, lb),
                                static_cast<int>(k), ResidualRef::kPixels, w,
                                ObservationMap(static_cast<int>(f.pixels.size()), 2)});
