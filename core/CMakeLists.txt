@@ -13,6 +13,14 @@ add_library(aerofit_core
   src/wrench.cc
 )
 add_library(aerofit::core ALIAS aerofit_core)
+# The element loops are sums over cells. Without reassociation GCC vectorises
+# them with in-order reductions: every lane of every sum is folded into a
+# scalar on every iteration (408 scalar adds per 8 cells in the lift
+# Jacobian), 5 times slower than summing in vector lanes. Only the order of
+# the additions changes (no finite-math or reciprocal assumptions); the fast
+# paths are tested against the generic loop to 1e-11.
+set_source_files_properties(src/wrench.cc PROPERTIES COMPILE_OPTIONS
+  "-fassociative-math;-fno-signed-zeros;-fno-trapping-math")
 set_target_properties(aerofit_core PROPERTIES EXPORT_NAME core OUTPUT_NAME aerofit_core)
 target_include_directories(aerofit_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -16,8 +16,9 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"),
 #endif
 void AccumulateElementsDouble(const ElementMesh& mesh, const Vec3<double>& U,
                               const Vec3<double>& w, const Vec3<double>& up,
-                              bool with_lift, ElementSums<double>* sums) {
-  AccumulateElements<double>(mesh, U, w, up, with_lift, sums, LiftSign::kCentroid);
+                              bool with_lift, LiftSign lift_sign,
+                              ElementSums<double>* sums) {
+  AccumulateElements<double>(mesh, U, w, up, with_lift, sums, lift_sign);
 }
 
 }  // namespace aerofit
@@ -37,14 +38,12 @@ namespace aerofit {
 //          d l/dU = S(p m^T) + S(k P),        d l/dw = S(p (c x m)^T) + [S(k|c|^2 c)]x^T
 //          for the moment l = c x h.
 // Only plain scalar sums: the loop vectorises like the double one.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
-    !defined(AEROFIT_NO_TARGET_CLONES) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#endif
-void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
-                                const Vec3<double>& w, const Vec3<double>& up,
-                                bool with_lift, ElementSums<double>* sums,
-                                ElementJacobian* jacobian) {
+namespace {
+template <bool kCellAverageSign>
+inline void ElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
+                             const Vec3<double>& w, const Vec3<double>& up,
+                             bool with_lift, ElementSums<double>* sums,
+                             ElementJacobian* jacobian) {
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
   const double* cz = mesh.cz.data();
@@ -136,6 +135,13 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
   if (!with_lift) return;
   const double upx = up[0], upy = up[1], upz = up[2];
   constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
+  // For the cell-average weight (LiftStraddleWidth2): up x U and up . w.
+  const double* Nx = mesh.nx.data();
+  const double* Ny = mesh.ny.data();
+  const double* Nz = mesh.nz.data();
+  const double gx = upy * Uz - upz * Uy, gy = upz * Ux - upx * Uz, gz = upx * Uy - upy * Ux;
+  const double up_w = upx * wx + upy * wy + upz * wz;
+  constexpr double b2 = kCellAverageBand * kCellAverageBand;
   double ln0 = 0, ln1 = 0, ln2 = 0, lc0 = 0, lc1 = 0, lc2 = 0;
   double skc0 = 0, skc1 = 0, skc2 = 0, skcc0 = 0, skcc1 = 0, skcc2 = 0;
   double P00 = 0, P01 = 0, P02 = 0, P11 = 0, P12 = 0, P22 = 0;
@@ -152,9 +158,25 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
     const double n2 = nx * nx + ny * ny + nz * nz;
     const double cc = c0 * c0 + c1 * c1 + c2 * c2;
     const double n_up = nx * upx + ny * upy + nz * upz;
-    const bool has_lift = n2 > r2 * cc * s2 && n_up * n_up > r2 * n2;
+    const bool has_lift = (n2 > r2 * cc * s2) & (n_up * n_up > r2 * n2);
     const double inv_n = 1.0 / std::sqrt(has_lift ? n2 : 1.0);
-    const double sA = has_lift ? (n_up < 0 ? -A[e] : A[e]) : 0.0;
+    double weight = n_up < 0 ? -1.0 : 1.0;
+    if constexpr (kCellAverageSign) {
+      const double up_c = upx * c0 + upy * c1 + upz * c2;
+      const double w_c = wx * c0 + wy * c1 + wz * c2;
+      double g0 = gx + wx * up_c + upx * w_c - 2.0 * up_w * c0;
+      double g1 = gy + wy * up_c + upy * w_c - 2.0 * up_w * c1;
+      double g2 = gz + wz * up_c + upz * w_c - 2.0 * up_w * c2;
+      const double gN = g0 * Nx[e] + g1 * Ny[e] + g2 * Nz[e];
+      g0 -= gN * Nx[e];
+      g1 -= gN * Ny[e];
+      g2 -= gN * Nz[e];
+      const double D2 = (b2 * A[e]) * (g0 * g0 + g1 * g1 + g2 * g2);
+      const bool inside = n_up * n_up < D2;
+      const double x = n_up / std::sqrt(inside ? D2 : 1.0);
+      weight = inside ? 0.5 * x * (3.0 - x * x) : weight;
+    }
+    const double sA = has_lift ? weight * A[e] : 0.0;
     const double k = sA * s2 * inv_n;
     const double alpha = 2.0 * sA * inv_n;
     const double beta = k * inv_n * inv_n;
@@ -211,6 +233,26 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
   jacobian->block<3, 3>(9, 3) = Spcm + skew(skcc0, skcc1, skcc2).transpose();
 }
 
+}  // namespace
+
+// Each clone inlines (flatten) both versions of the loop.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(AEROFIT_NO_TARGET_CLONES) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"),
+               flatten))
+#endif
+void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
+                                const Vec3<double>& w, const Vec3<double>& up,
+                                bool with_lift, LiftSign lift_sign,
+                                ElementSums<double>* sums,
+                                ElementJacobian* jacobian) {
+  if (lift_sign == LiftSign::kCellAverage) {
+    ElementsJacobian<true>(mesh, U, w, up, with_lift, sums, jacobian);
+  } else {
+    ElementsJacobian<false>(mesh, U, w, up, with_lift, sums, jacobian);
+  }
+}
+
 // n_up^2 - D^2 for the cells [start, start + count): negative inside the
 // band. The pass that every evaluation makes, so it is vectorised for the
 // CPU like the element loops.
@@ -220,7 +262,7 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
 static void StraddleExcess(const ElementMesh& mesh, int start, int count,
                            const Vec3<double>& U, const Vec3<double>& w,
-                           const Vec3<double>& up, double* excess) {
+                           const Vec3<double>& up, double* __restrict excess) {
   constexpr double b2 = kCellAverageBand * kCellAverageBand;
   const double* cx = mesh.cx.data() + start;
   const double* cy = mesh.cy.data() + start;
@@ -256,24 +298,20 @@ static void StraddleExcess(const ElementMesh& mesh, int start, int count,
   }
 }
 
-// The cell-average correction. For an in-band cell (see wrench.h), with
-// u = U + w x c, n = u x c, G = A |u|^2 n/|n| and D^2 = LiftStraddleWidth2:
-//   value:   (r - s) G, r = x (3 - x^2)/2 with x = n_up / D, s the
-//            centroid sign used by the loops;
-//   derivative: (r - s) dG + G dr^T, dr = 3/2 (1 - x^2) (dn_up - x dD) / D,
-//     dn_up/dU = c x up, dn_up/dw = c (up . c) - |c|^2 up, dn_up/dup = n;
-//     dD = D (g_perp^T / |g_perp|^2) dgrad, with grad = grad_c n_up and
-//     dgrad/dU = [up]x, dgrad/dw = (up . c) I + up c^T - 2 c up^T,
-//     dgrad/dup = -[U]x + w c^T + (w . c) I - 2 c w^T;
-//     dG/du = n m^T + k [c]x^T (the loop's formula with sign +1), du/dU = I,
-//     du/dw = [c]x^T.
+// The weight's derivative. For an in-band cell (see wrench.h), with
+// u = U + w x c, n = u x c, G = A |u|^2 n/|n|, x = n_up / D and
+// D^2 = LiftStraddleWidth2: the lift is r G with r = x (3 - x^2)/2, and
+//   dr = 3/2 (1 - x^2) (dn_up - x dD) / D, where
+//   dn_up/dU = c x up, dn_up/dw = c (up . c) - |c|^2 up, dn_up/dup = n;
+//   dD = D (g^T / |g|^2) dgrad, g = grad_c n_up projected on the cell's
+//   plane, dgrad/dU = [up]x, dgrad/dw = (up . c) I + up c^T - 2 c up^T,
+//   dgrad/dup = -[U]x + w c^T + (w . c) I - 2 c w^T.
 // The band test is one vectorised pass over a block of cells; the few
 // cells inside then do the rest.
-void AccumulateLiftStraddle(const ElementMesh& mesh, const Vec3<double>& U,
-                            const Vec3<double>& w, const Vec3<double>& up,
-                            ElementSums<double>* sums,
-                            LiftStraddleJacobian* jacobian) {
-  if (jacobian != nullptr) jacobian->setZero();
+void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U,
+                                  const Vec3<double>& w, const Vec3<double>& up,
+                                  LiftWeightJacobian* jacobian) {
+  jacobian->setZero();
   constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
@@ -288,6 +326,7 @@ void AccumulateLiftStraddle(const ElementMesh& mesh, const Vec3<double>& U,
     m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
     return m;
   };
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   const int n = static_cast<int>(mesh.size());
   constexpr int kBlock = 64;
   double excess[kBlock];  // n_up^2 - D^2: negative inside the band
@@ -306,22 +345,9 @@ void AccumulateLiftStraddle(const ElementMesh& mesh, const Vec3<double>& U,
       const double D2 = LiftStraddleWidth2(mesh, e, U, w, up);
       // The generic loop's exact tests: inside the band, with an up side.
       if (!(n_up * n_up < D2) || !(n_up * n_up > r2 * n2)) continue;
-      const double s = n_up < 0 ? -1.0 : 1.0;
       const double D = std::sqrt(D2);
       const double x = n_up / D;
-      const double r = 0.5 * x * (3.0 - x * x);
-      const double inv_n = 1.0 / std::sqrt(n2);
-      const double k = A[e] * s2 * inv_n;
-      const Vec3<double> G = k * nv;
-      sums->lift_n += (r - s) * G;
-      sums->lift_cn += c.cross((r - s) * G);
-      if (jacobian == nullptr) continue;
-      // dG/du
-      const Vec3<double> p = c.cross(nv);
-      const Vec3<double> m = (2.0 * A[e] * inv_n) * u - (k * inv_n * inv_n) * p;
-      const Eigen::Matrix3d Kc = skew(c);
-      const Eigen::Matrix3d dG_du = nv * m.transpose() + k * Kc.transpose();
-      // dn_up and dD over (U, w, up)
+      const Vec3<double> G = (A[e] * s2 / std::sqrt(n2)) * nv;
       const double up_c = up.dot(c), w_c = w.dot(c);
       Eigen::Matrix<double, 1, 9> dn_up;
       dn_up.segment<3>(0) = c.cross(up).transpose();
@@ -330,22 +356,16 @@ void AccumulateLiftStraddle(const ElementMesh& mesh, const Vec3<double>& U,
       const Vec3<double> N(Nx[e], Ny[e], Nz[e]);
       Vec3<double> g = up.cross(U) + w * up_c + up * w_c - 2.0 * up_w * c;
       g -= g.dot(N) * N;
-      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
       Eigen::Matrix<double, 3, 9> dgrad;
       dgrad.block<3, 3>(0, 0) = skew(up);
       dgrad.block<3, 3>(0, 3) = up_c * I + up * c.transpose() - 2.0 * c * up.transpose();
       dgrad.block<3, 3>(0, 6) =
           -skew(U) + w * c.transpose() + w_c * I - 2.0 * c * w.transpose();
-      // D = b sqrt(A) |g_perp|, so dD = D g^T dgrad / |g|^2 (g is g_perp).
+      // D = b sqrt(A) |g|, so dD = D g^T dgrad / |g|^2.
       const Eigen::Matrix<double, 1, 9> dD = (D / g.squaredNorm()) * g.transpose() * dgrad;
       const Eigen::Matrix<double, 1, 9> dr = (1.5 * (1.0 - x * x) / D) * (dn_up - x * dD);
-      Eigen::Matrix<double, 3, 9> dh;
-      dh.block<3, 3>(0, 0) = (r - s) * dG_du;
-      dh.block<3, 3>(0, 3) = (r - s) * dG_du * Kc.transpose();
-      dh.block<3, 3>(0, 6).setZero();
-      dh += G * dr;
-      jacobian->topRows<3>() += dh;
-      jacobian->bottomRows<3>() += Kc * dh;
+      jacobian->topRows<3>() += G * dr;
+      jacobian->bottomRows<3>() += c.cross(G) * dr;
     }
   }
 }

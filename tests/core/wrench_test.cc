@@ -93,14 +93,13 @@ TEST(Wrench, JacobianMatchesCentralDifferencesOfTheDoubleLoop) {
     SCOPED_TRACE(LiftSignName(sign));
     ElementSums<double> sd;
     ElementJacobian J;
-    AccumulateElementsJacobian(s.body.mesh, U, w, up, true, &sd, &J);
+    AccumulateElementsJacobian(s.body.mesh, U, w, up, true, sign, &sd, &J);
     Eigen::Matrix<double, 12, 9> full = Eigen::Matrix<double, 12, 9>::Zero();
     full.leftCols<6>() = J;
     if (sign == LiftSign::kCellAverage) {
-      LiftStraddleJacobian F;
-      const ElementSums<double> before = sd;
-      AccumulateLiftStraddle(s.body.mesh, U, w, up, &sd, &F);
-      EXPECT_NE(sd.lift_n[0], before.lift_n[0]) << "no cell on the flip line";
+      LiftWeightJacobian F;
+      AccumulateLiftWeightJacobian(s.body.mesh, U, w, up, &F);
+      EXPECT_GT(F.norm(), 0.0) << "no cell on the flip line";
       full.bottomRows<6>() += F;
     }
     auto sums = [&](const Vec3<double>& u, const Vec3<double>& ww,

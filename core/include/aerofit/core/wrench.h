@@ -74,6 +74,62 @@ inline T LiftStraddleWidth2(const ElementMesh& mesh, int e, const Vec3<T>& U,
          (g0 * g0 + g1 * g1 + g2 * g2);
 }
 
+// The lift part of the element loop (prism cells), for either sign rule.
+template <bool kCellAverageSign, typename T>
+inline void AccumulateLift(const ElementMesh& mesh, const Vec3<T>& U,
+                           const Vec3<T>& w, const Vec3<T>& up,
+                           ElementSums<T>* sums) {
+  using std::sqrt;
+  const double* cx = mesh.cx.data();
+  const double* cy = mesh.cy.data();
+  const double* cz = mesh.cz.data();
+  const double* A = mesh.area.data();
+  const int n = static_cast<int>(mesh.size());
+  const T Ux = U[0], Uy = U[1], Uz = U[2];
+  const T wx = w[0], wy = w[1], wz = w[2];
+  const T upx = up[0], upy = up[1], upz = up[2];
+  T ln0(0), ln1(0), ln2(0), lc0(0), lc1(0), lc2(0);
+  for (int e = 0; e < n; ++e) {
+    const T ux = Ux + (wy * cz[e] - wz * cy[e]);
+    const T uy = Uy + (wz * cx[e] - wx * cz[e]);
+    const T uz = Uz + (wx * cy[e] - wy * cx[e]);
+    const T s2 = ux * ux + uy * uy + uz * uz;
+    // n = u x c (paper: v_ele x r_eo)
+    const T nx = uy * cz[e] - uz * cy[e];
+    const T ny = uz * cx[e] - ux * cz[e];
+    const T nz = ux * cy[e] - uy * cx[e];
+    const T n2 = nx * nx + ny * ny + nz * nz;
+    const double c2 = cx[e] * cx[e] + cy[e] * cy[e] + cz[e] * cz[e];
+    // |n| > 1e-9 |u||c|  <=>  n2 > 1e-18 s2 c2
+    const T n_up = nx * upx + ny * upy + nz * upz;
+    // A horizontal n (face-on flow) has no defined "up" side: rounding would
+    // pick the sign of each element at random, so such an element gets no
+    // lift (the mean of the two choices); see docs/MODEL_NOTES.md. The
+    // cell-average weight's limit there is 0 too.
+    // (`&` rather than `&&`: no branch in the loop, so that it vectorises.)
+    const bool has_lift =
+        (n2 > T(kDegenerateRatio * kDegenerateRatio * c2) * s2) &
+        (n_up * n_up > T(kDegenerateRatio * kDegenerateRatio) * n2);
+    T sign = n_up < T(0) ? T(-1) : T(1);
+    if constexpr (kCellAverageSign) {
+      const T D2 = LiftStraddleWidth2(mesh, e, U, w, up);
+      const bool inside = n_up * n_up < D2;
+      const T x = n_up / sqrt(inside ? D2 : T(1));
+      sign = inside ? T(0.5) * x * (T(3) - x * x) : sign;
+    }
+    const T safe_n2 = has_lift ? n2 : T(1);
+    const T k = has_lift ? T(A[e] * s2 * sign / sqrt(safe_n2)) : T(0);
+    ln0 += k * nx;
+    ln1 += k * ny;
+    ln2 += k * nz;
+    lc0 += k * (cy[e] * nz - cz[e] * ny);
+    lc1 += k * (cz[e] * nx - cx[e] * nz);
+    lc2 += k * (cx[e] * ny - cy[e] * nx);
+  }
+  sums->lift_n += Vec3<T>(ln0, ln1, ln2);
+  sums->lift_cn += Vec3<T>(lc0, lc1, lc2);
+}
+
 // The element loop (the hot path). U = R^T (v - wind) and w = w_B in the body
 // frame; up = R^T z_G, the world vertical in the body frame (lift never points
 // down). `with_lift` is true for prism cells.
@@ -110,84 +166,48 @@ inline void AccumulateElements(const ElementMesh& mesh, const Vec3<T>& U,
   sums->drag_u += Vec3<T>(du0, du1, du2);
   sums->drag_cu += Vec3<T>(dc0, dc1, dc2);
   if (!with_lift) return;
-  const T upx = up[0], upy = up[1], upz = up[2];
-  T ln0(0), ln1(0), ln2(0), lc0(0), lc1(0), lc2(0);
-  for (int e = 0; e < n; ++e) {
-    const T ux = Ux + (wy * cz[e] - wz * cy[e]);
-    const T uy = Uy + (wz * cx[e] - wx * cz[e]);
-    const T uz = Uz + (wx * cy[e] - wy * cx[e]);
-    const T s2 = ux * ux + uy * uy + uz * uz;
-    // n = u x c (paper: v_ele x r_eo)
-    const T nx = uy * cz[e] - uz * cy[e];
-    const T ny = uz * cx[e] - ux * cz[e];
-    const T nz = ux * cy[e] - uy * cx[e];
-    const T n2 = nx * nx + ny * ny + nz * nz;
-    const double c2 = cx[e] * cx[e] + cy[e] * cy[e] + cz[e] * cz[e];
-    // |n| > 1e-9 |u||c|  <=>  n2 > 1e-18 s2 c2
-    const T n_up = nx * upx + ny * upy + nz * upz;
-    // A horizontal n (face-on flow) has no defined "up" side: rounding would
-    // pick the sign of each element at random, so such an element gets no
-    // lift (the mean of the two choices); see docs/MODEL_NOTES.md.
-    const bool has_lift =
-        n2 > T(kDegenerateRatio * kDegenerateRatio * c2) * s2 &&
-        n_up * n_up > T(kDegenerateRatio * kDegenerateRatio) * n2;
-    T sign = has_lift ? (n_up < T(0) ? T(-1) : T(1)) : T(0);
-    const bool direction = n2 > T(kDegenerateRatio * kDegenerateRatio * c2) * s2;
-    // A cell that has no "up" side (has_lift false) keeps no lift: the band
-    // weight's limit there is 0 too, and it keeps face-on flow symmetric.
-    if (lift_sign == LiftSign::kCellAverage && has_lift) {
-      const T D2 = LiftStraddleWidth2(mesh, e, U, w, up);
-      if (n_up * n_up < D2) {
-        const T x = n_up / sqrt(D2);
-        sign = T(0.5) * x * (T(3) - x * x);  // CellAverageWeight
-      }
-    }
-    const T safe_n2 = direction ? n2 : T(1);
-    const T k = direction ? T(A[e] * s2 * sign / sqrt(safe_n2)) : T(0);
-    ln0 += k * nx;
-    ln1 += k * ny;
-    ln2 += k * nz;
-    lc0 += k * (cy[e] * nz - cz[e] * ny);
-    lc1 += k * (cz[e] * nx - cx[e] * nz);
-    lc2 += k * (cx[e] * ny - cy[e] * nx);
+  // The sign rule is a compile-time choice inside the loop, so that each
+  // version vectorises without branches.
+  if (lift_sign == LiftSign::kCellAverage) {
+    AccumulateLift<true>(mesh, U, w, up, sums);
+  } else {
+    AccumulateLift<false>(mesh, U, w, up, sums);
   }
-  sums->lift_n += Vec3<T>(ln0, ln1, ln2);
-  sums->lift_cn += Vec3<T>(lc0, lc1, lc2);
 }
 
 // The double instance, compiled for several instruction sets and picked at
 // run time (MODEL.md section 11): portable, and wide where the CPU allows.
 void AccumulateElementsDouble(const ElementMesh& mesh, const Vec3<double>& U,
                               const Vec3<double>& w, const Vec3<double>& up,
-                              bool with_lift, ElementSums<double>* sums);
+                              bool with_lift, LiftSign lift_sign,
+                              ElementSums<double>* sums);
 
 // The same sums in double together with their Jacobian with respect to the
 // inputs: rows drag_u, drag_cu, lift_n, lift_cn (3 each); columns U, w (3
 // each). The Jacobian comes from hand-derived per-element derivatives
 // (docs/MODEL_NOTES.md, "Jets through the element loop"), so its cost does
-// not grow with the number of derivatives a Jet carries.
+// not grow with the number of derivatives a Jet carries. It holds each
+// cell's lift weight (its sign, or its cell-average weight) constant; the
+// weight's own derivative is AccumulateLiftWeightJacobian's.
 using ElementJacobian = Eigen::Matrix<double, 12, 6>;
 void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                 const Vec3<double>& w, const Vec3<double>& up,
-                                bool with_lift, ElementSums<double>* sums,
+                                bool with_lift, LiftSign lift_sign,
+                                ElementSums<double>* sums,
                                 ElementJacobian* jacobian);
 
-// The cell-average correction (LiftSign::kCellAverage) to the sums of
-// AccumulateElementsDouble / AccumulateElementsJacobian, which use the
-// centroid's sign: for each prism cell within the band |n_up| < D of its flip
-// line (LiftStraddleWidth2), the lift G = A |u|^2 n/|n| gets the weight
-// r = x (3 - x^2)/2, x = n_up/D, instead of +-1, so lift_n += (r - sign) G
-// and lift_cn += c x that. Few cells are in the band: it is found with one cheap pass over all.
-// With `jacobian`, also the correction's derivative: rows lift_n, lift_cn
-// (3 each); columns U, w, up (3 each): the centroid-sign Jacobian holds the
-// sign constant, and the weight's derivative is d(n_up/D), which depends on
-// the orientation through up as well (docs/MODEL_NOTES.md, "A cell on the
-// flip line").
-using LiftStraddleJacobian = Eigen::Matrix<double, 6, 9>;
-void AccumulateLiftStraddle(const ElementMesh& mesh, const Vec3<double>& U,
-                            const Vec3<double>& w, const Vec3<double>& up,
-                            ElementSums<double>* sums,
-                            LiftStraddleJacobian* jacobian);
+// The derivative of the cell-average weights (LiftSign::kCellAverage): for
+// each prism cell within the band |n_up| < D of its flip line
+// (LiftStraddleWidth2) the lift is r G, G = A |u|^2 n/|n|, with the weight
+// r = x (3 - x^2)/2, x = n_up/D, and this adds G dr^T (and c x G dr^T).
+// Rows lift_n, lift_cn (3 each); columns U, w, up (3 each): the weight
+// depends on the orientation through up as well (docs/MODEL_NOTES.md, "A
+// cell on the flip line"). Few cells are in the band; one cheap vectorised
+// pass over all finds them.
+using LiftWeightJacobian = Eigen::Matrix<double, 6, 9>;
+void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U,
+                                  const Vec3<double>& w, const Vec3<double>& up,
+                                  LiftWeightJacobian* jacobian);
 
 // A ceres::Jet-like scalar over double: value `a`, derivative vector `v`.
 template <typename T>
@@ -205,26 +225,25 @@ inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U,
                            ElementSums<T>* sums,
                            LiftSign lift_sign = LiftSign::kCellAverage) {
   const bool with_lift = mesh.family == ElementFamily::kPrism;
-  const bool straddle = with_lift && lift_sign == LiftSign::kCellAverage;
+  const bool weights_vary = with_lift && lift_sign == LiftSign::kCellAverage;
   if constexpr (std::is_same_v<T, double>) {
-    AccumulateElementsDouble(mesh, U, w, up, with_lift, sums);
-    if (straddle) AccumulateLiftStraddle(mesh, U, w, up, sums, nullptr);
+    AccumulateElementsDouble(mesh, U, w, up, with_lift, lift_sign, sums);
   } else if constexpr (FirstOrderJet<T>) {
     using Derivative = std::remove_cvref_t<decltype(std::declval<T>().v)>;
     constexpr int N = Derivative::RowsAtCompileTime;
     const Vec3<double> Ud = ValueOf(U), wd = ValueOf(w), upd = ValueOf(up);
     ElementSums<double> sd;
     ElementJacobian J;
-    AccumulateElementsJacobian(mesh, Ud, wd, upd, with_lift, &sd, &J);
+    AccumulateElementsJacobian(mesh, Ud, wd, upd, with_lift, lift_sign, &sd, &J);
     Eigen::Matrix<double, 6, N> din(6, U[0].v.size());
     for (int i = 0; i < 3; ++i) {
       din.row(i) = U[i].v.transpose();
       din.row(3 + i) = w[i].v.transpose();
     }
     Eigen::Matrix<double, 12, N> dout = J * din;
-    if (straddle) {
-      LiftStraddleJacobian F;
-      AccumulateLiftStraddle(mesh, Ud, wd, upd, &sd, &F);
+    if (weights_vary) {
+      LiftWeightJacobian F;
+      AccumulateLiftWeightJacobian(mesh, Ud, wd, upd, &F);
       Eigen::Matrix<double, 9, N> din9(9, U[0].v.size());
       din9.template topRows<6>() = din;
       for (int i = 0; i < 3; ++i) din9.row(6 + i) = up[i].v.transpose();
