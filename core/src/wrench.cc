@@ -135,13 +135,6 @@ inline void ElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
   if (!with_lift) return;
   const double upx = up[0], upy = up[1], upz = up[2];
   constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
-  // For the cell-average weight (LiftStraddleWidth2): up x U and up . w.
-  const double* Nx = mesh.nx.data();
-  const double* Ny = mesh.ny.data();
-  const double* Nz = mesh.nz.data();
-  const double gx = upy * Uz - upz * Uy, gy = upz * Ux - upx * Uz, gz = upx * Uy - upy * Ux;
-  const double up_w = upx * wx + upy * wy + upz * wz;
-  constexpr double b2 = kCellAverageBand * kCellAverageBand;
   double ln0 = 0, ln1 = 0, ln2 = 0, lc0 = 0, lc1 = 0, lc2 = 0;
   double skc0 = 0, skc1 = 0, skc2 = 0, skcc0 = 0, skcc1 = 0, skcc2 = 0;
   double P00 = 0, P01 = 0, P02 = 0, P11 = 0, P12 = 0, P22 = 0;
@@ -162,16 +155,7 @@ inline void ElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
     const double inv_n = 1.0 / std::sqrt(has_lift ? n2 : 1.0);
     double weight = n_up < 0 ? -1.0 : 1.0;
     if constexpr (kCellAverageSign) {
-      const double up_c = upx * c0 + upy * c1 + upz * c2;
-      const double w_c = wx * c0 + wy * c1 + wz * c2;
-      double g0 = gx + wx * up_c + upx * w_c - 2.0 * up_w * c0;
-      double g1 = gy + wy * up_c + upy * w_c - 2.0 * up_w * c1;
-      double g2 = gz + wz * up_c + upz * w_c - 2.0 * up_w * c2;
-      const double gN = g0 * Nx[e] + g1 * Ny[e] + g2 * Nz[e];
-      g0 -= gN * Nx[e];
-      g1 -= gN * Ny[e];
-      g2 -= gN * Nz[e];
-      const double D2 = (b2 * A[e]) * (g0 * g0 + g1 * g1 + g2 * g2);
+      const double D2 = LiftStraddleWidth2(mesh, e, U, w, up);
       const bool inside = n_up * n_up < D2;
       const double x = n_up / std::sqrt(inside ? D2 : 1.0);
       weight = inside ? 0.5 * x * (3.0 - x * x) : weight;
@@ -253,6 +237,8 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
   }
 }
 
+constexpr int kStraddleBlock = 64;
+
 // n_up^2 - D^2 for the cells [start, start + count): negative inside the
 // band. The pass that every evaluation makes, so it is vectorised for the
 // CPU like the element loops.
@@ -262,40 +248,27 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #endif
 static void StraddleExcess(const ElementMesh& mesh, int start, int count,
                            const Vec3<double>& U, const Vec3<double>& w,
-                           const Vec3<double>& up, double* __restrict excess) {
-  constexpr double b2 = kCellAverageBand * kCellAverageBand;
-  const double* cx = mesh.cx.data() + start;
-  const double* cy = mesh.cy.data() + start;
-  const double* cz = mesh.cz.data() + start;
-  const double* Nx = mesh.nx.data() + start;
-  const double* Ny = mesh.ny.data() + start;
-  const double* Nz = mesh.nz.data() + start;
-  const double* A = mesh.area.data() + start;
-  const double ax = up[1] * U[2] - up[2] * U[1];  // up x U
-  const double ay = up[2] * U[0] - up[0] * U[2];
-  const double az = up[0] * U[1] - up[1] * U[0];
+                           const Vec3<double>& up, double* excess) {
+  const double* cx = mesh.cx.data();
+  const double* cy = mesh.cy.data();
+  const double* cz = mesh.cz.data();
   const double upx = up[0], upy = up[1], upz = up[2];
   const double wx = w[0], wy = w[1], wz = w[2];
   const double Ux = U[0], Uy = U[1], Uz = U[2];
-  const double up_w = upx * wx + upy * wy + upz * wz;
+  // A local result: stores the compiler knows cannot touch the mesh, so
+  // that the loop vectorises.
+  double local[kStraddleBlock];
   for (int i = 0; i < count; ++i) {
-    const double c0 = cx[i], c1 = cy[i], c2 = cz[i];
+    const int e = start + i;
+    const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
     const double ux = Ux + (wy * c2 - wz * c1);
     const double uy = Uy + (wz * c0 - wx * c2);
     const double uz = Uz + (wx * c1 - wy * c0);
     const double n_up = (uy * c2 - uz * c1) * upx + (uz * c0 - ux * c2) * upy +
                         (ux * c1 - uy * c0) * upz;
-    const double up_c = upx * c0 + upy * c1 + upz * c2;
-    const double w_c = wx * c0 + wy * c1 + wz * c2;
-    double g0 = ax + wx * up_c + upx * w_c - 2.0 * up_w * c0;
-    double g1 = ay + wy * up_c + upy * w_c - 2.0 * up_w * c1;
-    double g2 = az + wz * up_c + upz * w_c - 2.0 * up_w * c2;
-    const double gN = g0 * Nx[i] + g1 * Ny[i] + g2 * Nz[i];
-    g0 -= gN * Nx[i];
-    g1 -= gN * Ny[i];
-    g2 -= gN * Nz[i];
-    excess[i] = n_up * n_up - (b2 * A[i]) * (g0 * g0 + g1 * g1 + g2 * g2);
+    local[i] = n_up * n_up - LiftStraddleWidth2(mesh, e, U, w, up);
   }
+  std::copy(local, local + count, excess);
 }
 
 // The weight's derivative. For an in-band cell (see wrench.h), with
@@ -328,7 +301,7 @@ void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U
   };
   const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
   const int n = static_cast<int>(mesh.size());
-  constexpr int kBlock = 64;
+  constexpr int kBlock = kStraddleBlock;
   double excess[kBlock];  // n_up^2 - D^2: negative inside the band
   for (int start = 0; start < n; start += kBlock) {
     const int count = std::min(kBlock, n - start);
