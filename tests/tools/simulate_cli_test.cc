@@ -106,6 +106,8 @@ INSTANTIATE_TEST_SUITE_P(
                 "no elements"},
         BadCase{"bad_format", With("aerofit.scenario/1", "aerofit.scenario/9"), "format"},
         BadCase{"bad_event", With("\"samples\"", "\"event\": {\"kind\": \"roof\"}, \"samples\""), "event.kind"},
+        BadCase{"bad_lift_sign", With("\"cm\": 0.01}", "\"cm\": 0.01, \"lift_sign\": \"middle\"}"),
+                "coefficients.lift_sign"},
         BadCase{"not_json", "{\"format\": ", "not valid JSON"}),
     [](const ::testing::TestParamInfo<BadCase>& i) { return i.param.name; });
 
