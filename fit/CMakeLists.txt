@@ -14,6 +14,7 @@ add_library(aerofit_fit
   src/identifiability.cc
   src/parameter_block.cc
   src/robust_reweighting.cc
+  src/scene_fact_residual.cc
   src/invariance.cc
   src/statistics.cc
   src/launch_parameters.cc

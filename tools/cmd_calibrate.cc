@@ -20,6 +20,7 @@
 #include "aerofit/vision/video_source.h"
 #include "command.h"
 #include "support/output_paths.h"
+#include "support/scene_fact_options.h"
 
 namespace aerofit::cli {
 namespace {
@@ -40,6 +41,7 @@ struct CalibrateOptions {
   double max_rms = 2.0;
   std::string track, frames;
   double diameter = 0.0, hfov = 65.0;
+  SceneFactOptions facts;  // --track
 };
 
 // The camera of a ball's flight (clip_fit.h): the camera part of `aerofit
@@ -52,17 +54,8 @@ int CalibrateFromTrack(const CalibrateOptions& o) {
   co.diameter = o.diameter;
   co.hfov_deg = o.hfov;
   if (o.focal > 0) co.focal_px = o.focal;
-  if (!o.frames.empty()) {
-    const std::size_t dash = o.frames.find('-');
-    char* end = nullptr;
-    const long a = dash == std::string::npos ? -1 : std::strtol(o.frames.c_str(), &end, 10);
-    const long b =
-        dash == std::string::npos ? -1 : std::strtol(o.frames.c_str() + dash + 1, &end, 10);
-    if (dash == std::string::npos || a < 0 || b < a || *end != '\0') {
-      throw InputError("--frames '" + o.frames + "': expected A-B, video frames with 0 <= A <= B");
-    }
-    co.frames = std::make_pair(static_cast<int>(a), static_cast<int>(b));
-  }
+  if (!o.frames.empty()) co.frames = ParseFrameRange(o.frames, "--frames");
+  co.scene_facts = ParseSceneFacts(o.facts);
   co.progress = [](const std::string& s) { std::fprintf(stderr, "calibrate: %s\n", s.c_str()); };
   const Track track = LoadTrack(o.track);
   const ClipFitResult r = FitClip(track, o.track, co);
@@ -143,6 +136,9 @@ int RunCalibrate(const CalibrateOptions& o) {
           "--track is a calibration of its own: give it without images, --points or --plane");
     }
     return CalibrateFromTrack(o);
+  }
+  if (!o.facts.vertical.empty() || !o.facts.horizon.empty() || !o.facts.plane_points.empty()) {
+    throw InputError("--vertical, --horizon and --plane-points are facts for --track");
   }
   const int modes = !o.input.empty() + !o.points.empty() + !o.plane.empty();
   if (modes == 0 && !o.intrinsics.empty()) {
@@ -261,6 +257,7 @@ const bool registered = RegisterCommand(
        sub->add_option("--frames", o->frames, "A-B: the track's frames to use (--track)");
        sub->add_option("--hfov", o->hfov,
                        "Focal prior's horizontal field of view, degrees (--track; 65)");
+       AddSceneFactOptions(sub, &o->facts);
        sub->add_option("--fps", o->fps, "Frame rate of an image sequence (not needed)");
        sub->add_option("--max-views", o->max_views, "Views used at most (default 40)");
        sub->add_option("--max-rms", o->max_rms,

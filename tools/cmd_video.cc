@@ -24,6 +24,7 @@
 #include "command.h"
 #include "support/fit_plot.h"
 #include "support/output_paths.h"
+#include "support/scene_fact_options.h"
 
 namespace aerofit::cli {
 namespace {
@@ -35,6 +36,7 @@ struct VideoCommandOptions {
   std::string ball, frames, camera, colour, seed;
   std::string out = "-", plot, track_out;
   bool free_g = false, free_cm = false, no_cm = false, free_plane = false;
+  SceneFactOptions facts;
 };
 
 bool IsTrackFile(const std::string& path) {
@@ -123,6 +125,7 @@ int RunVideo(const VideoCommandOptions& o) {
   co.rho = o.rho;
   co.free_gravity = o.free_g;
   co.free_plane = o.free_plane;
+  co.scene_facts = ParseSceneFacts(o.facts);
   if (o.free_plane && o.camera.empty()) throw InputError("--free-plane needs --camera");
   co.progress = [](const std::string& s) { std::fprintf(stderr, "video: %s\n", s.c_str()); };
 
@@ -206,6 +209,7 @@ const bool registered = RegisterCommand(
        sub->add_flag("--free-g", o->free_g, "Fit gravity too (a consistency check)");
        sub->add_flag("--free-cm", o->free_cm, "Always fit cm");
        sub->add_flag("--no-cm", o->no_cm, "Never fit cm");
+       AddSceneFactOptions(sub, &o->facts);
        sub->add_option("--colour,--color", o->colour, "The ball's colour (see aerofit track)");
        sub->add_option("--seed", o->seed, "x,y,w,h: the region of the first detection");
        sub->add_option("--out", o->out, "Fit result JSON (aerofit.fit/1 with \"clip\"; - stdout)");

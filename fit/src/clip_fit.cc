@@ -101,11 +101,6 @@ Quadratic FitQuadratic(const std::vector<double>& tau, const std::vector<double>
   return q;
 }
 
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
-
 // The ball's sphere scenario in the guessed world frame.
 Scenario ClipScenario(const ClipFitOptions& o, double mass, double speed, double pitch,
                       double heading, const Eigen::Vector3d& p0, double duration) {
@@ -354,6 +349,8 @@ Observations ClipObservations(const Track& track, const std::vector<Detection>& 
   if (res.focal_prior_sigma > 0) {
     obs.camera_priors[0][kFocal] = GaussianPrior{res.focal_prior, res.focal_prior_sigma};
   }
+  obs.scene_facts = o.scene_facts;
+  for (SceneFactObservation& f : obs.scene_facts) f.camera = 0;
   obs.flights.push_back(fl);
   return obs;
 }
@@ -490,14 +487,16 @@ std::vector<SceneFact> PredictSceneFacts(const FitResult& fit) {
   std::vector<SceneFact> facts;
   if (focal >= 0) {
     const double f = fit.parameters[focal].value;
-    facts.push_back({"a known focal length (to 1%)", with({{unit(focal), 0.01 * f}})});
+    facts.push_back({"a known focal length (--focal, to 1%)", with({{unit(focal), 0.01 * f}})});
   }
   if (pitch >= 0 && roll >= 0) {
+    // One vertical line near the image's middle fixes the roll; its pitch
+    // only through the lines' convergence, which one short line barely shows.
     facts.push_back(
-        {"a vertical line clicked in the image, a post or a wall edge (roll and "
-         "pitch to 0.5 degrees)",
-         with({{unit(roll), 0.5}, {unit(pitch), 0.5}})});
-    facts.push_back({"the horizon clicked in the image (roll and pitch to 0.2 degrees)",
+        {"a vertical line clicked in the image, a post or a wall edge (--vertical; roll to 0.5 "
+         "degrees)",
+         with({{unit(roll), 0.5}})});
+    facts.push_back({"the horizon clicked in the image (--horizon; roll and pitch to 0.2 degrees)",
                      with({{unit(roll), 0.2}, {unit(pitch), 0.2}})});
   }
   if (focal >= 0 && distance >= 0) {
@@ -508,8 +507,8 @@ std::vector<SceneFact> PredictSceneFacts(const FitResult& fit) {
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
     g[focal] = 1.0 / Z;
     g[distance] = -sign * f / (Z * Z);
-    facts.push_back(
-        {"two points of the flight plane 1 m apart, clicked to 1 px", with({{g, std::sqrt(2.0)}})});
+    facts.push_back({"two points of the flight plane 1 m apart, clicked to 1 px (--plane-points)",
+                     with({{g, std::sqrt(2.0)}})});
   }
   // A calibrated camera (its intrinsics and its pose to the flight plane):
   // the information of the rest alone. Where along the plane the launch was

@@ -1,8 +1,10 @@
 #include "aerofit/fit/fit.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <set>
 
 #include "aerofit/camera/camera_parameters.h"
@@ -88,6 +90,28 @@ void SetResiduals(const FitProblem& problem, const std::vector<std::vector<doubl
     fr.n_sizes = count[3];
     fr.rms_size_px = rms(3);
     out->flight_residuals.push_back(fr);
+  }
+  for (std::size_t b = 0; b < normalised.size(); ++b) {
+    const ResidualBlock& r = problem.residual_blocks()[b];
+    if (r.kind != ObservationKind::kSceneFact) continue;
+    const ParameterBlock& cam = problem.blocks()[r.camera_block];
+    const SceneFactObservation& fact = problem.files()[cam.file]->scene_facts[r.source[0]];
+    SceneFactFitResidual sf;
+    sf.key = fact.key;
+    sf.kind = SceneFactKindName(fact.kind);
+    sf.camera = cam.key.substr(7);
+    const bool angle = fact.kind != SceneFactKind::kPlanePoints;
+    sf.unit = angle ? "deg" : "m";
+    // g is the sine of an angle for the line and the horizon.
+    auto in_units = [&](double g) {
+      return angle ? std::asin(std::clamp(g, -1.0, 1.0)) * 180.0 / std::numbers::pi : g;
+    };
+    for (int j = 0; j < r.num_residuals(); ++j) {
+      sf.z.push_back(normalised[b][j]);
+      sf.misfit.push_back(in_units(normalised[b][j] * r.sigma[j]));
+      sf.sigma.push_back(in_units(r.sigma[j]));
+    }
+    out->scene_facts.push_back(sf);
   }
 }
 

@@ -10,6 +10,7 @@
 #include "aerofit/fit/launch_parameters.h"
 #include "aerofit/fit/pixel_residual.h"
 #include "aerofit/fit/prior_residual.h"
+#include "aerofit/fit/scene_fact_residual.h"
 #include "aerofit/fit/world_point_residual.h"
 #include "cached_cost_function.h"
 
@@ -270,6 +271,29 @@ void FitProblem::AddResidualBlocks(const FitSettings& settings) {
       r.sigma = {prior.sigma};
       residual_blocks_.push_back(std::move(r));
     }
+    // Facts clicked in this camera's frames (a vertical line, the horizon,
+    // two plane points), whether or not the camera is free: against a fixed
+    // camera they still say how well it agrees.
+    const std::vector<SceneFactObservation>& facts = files_[cam.file]->scene_facts;
+    for (std::size_t k = 0; k < facts.size(); ++k) {
+      if (facts[k].camera != cam.camera) continue;
+      auto* functor =
+          new SceneFactResidual(&files_[cam.file]->cameras[cam.camera], facts[k], cam.data());
+      ResidualBlock r;
+      r.id = problem_->AddResidualBlock(MakeCostFunction<SceneFactResidual, kCameraBlockSize>(
+                                            functor, facts[k].residual_count(), diff),
+                                        nullptr, cam.data());
+      r.flight = -1;
+      r.kind = ObservationKind::kSceneFact;
+      r.camera_block = b;
+      for (int i = 0; i < facts[k].residual_count(); ++i) {
+        r.observation_of.push_back(0);
+        r.source.push_back(static_cast<int>(k));
+        r.quantity.push_back(ResidualQuantity::kSceneFact);
+        r.sigma.push_back(functor->sigma()[i]);
+      }
+      residual_blocks_.push_back(std::move(r));
+    }
   }
 }
 
@@ -364,7 +388,11 @@ std::vector<FitParameter> FitProblem::FreeParameters() {
 int FitProblem::ObservationCount() const {
   int n = 0;
   for (const FitFlight& f : flights_) n += f.observations->observation_count();
-  for (const ResidualBlock& r : residual_blocks_) n += r.kind == ObservationKind::kPrior;
+  for (const ResidualBlock& r : residual_blocks_) {
+    if (r.kind == ObservationKind::kPrior || r.kind == ObservationKind::kSceneFact) {
+      n += r.num_residuals();
+    }
+  }
   return n;
 }
 

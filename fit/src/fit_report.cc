@@ -126,6 +126,19 @@ nlohmann::json ResidualsJson(const FitResult& r) {
     }
     residuals["flights"][fr.name] = f;
   }
+  if (!r.scene_facts.empty()) {
+    nlohmann::json facts = nlohmann::json::array();
+    for (const SceneFactFitResidual& sf : r.scene_facts) {
+      facts.push_back({{"key", sf.key},
+                       {"kind", sf.kind},
+                       {"camera", sf.camera},
+                       {"misfit", sf.misfit},
+                       {"sigma", sf.sigma},
+                       {"unit", sf.unit},
+                       {"z", sf.z}});
+    }
+    residuals["scene_facts"] = facts;
+  }
   return residuals;
 }
 
@@ -243,6 +256,14 @@ std::string FitSummary(const FitResult& r) {
     if (f.n_points) s << " points rms " << Fmt(f.rms_points_m) << " m";
     if (f.n_pixels) s << " pixels rms " << Fmt(f.rms_pixels) << " px";
     if (f.n_sizes) s << ", apparent size rms " << Fmt(f.rms_size_px) << " px";
+    s << "\n";
+  }
+  for (const SceneFactFitResidual& sf : r.scene_facts) {
+    s << "  " << sf.kind << " (" << sf.key << ", camera " << sf.camera << "): misfit";
+    for (std::size_t i = 0; i < sf.misfit.size(); ++i) {
+      s << (i ? ", " : " ") << Fmt(sf.misfit[i], 3) << " " << sf.unit << " (" << Fmt(sf.z[i], 2)
+        << " sigma)";
+    }
     s << "\n";
   }
   for (const ClassicalEstimate& c : r.classical) {

@@ -283,6 +283,46 @@ void ReadPriors(JsonReader& r, const std::string& file, FlightObservations& f) {
   }
 }
 
+// "scene_facts": [{"kind": "vertical_line", "camera": "side",
+//                  "uv": [u1, v1, u2, v2], "sigma_px": 1}, ...]
+void ReadSceneFacts(JsonReader& root, Observations* obs) {
+  const nlohmann::json& sj = root.Value("scene_facts");
+  if (!sj.is_array()) root.FailValue("scene_facts", "an array of {kind, camera, uv, sigma_px}");
+  for (std::size_t i = 0; i < sj.size(); ++i) {
+    JsonReader r(sj[i], root.file(), Index(root.PathOf("scene_facts"), i));
+    SceneFactObservation fact;
+    fact.key = r.path();
+    fact.source = root.file() + ": key '" + r.path() + "'";
+    const std::string kind = r.String("kind");
+    if (kind == "vertical_line") {
+      fact.kind = SceneFactKind::kVerticalLine;
+    } else if (kind == "horizon") {
+      fact.kind = SceneFactKind::kHorizon;
+    } else if (kind == "plane_points") {
+      fact.kind = SceneFactKind::kPlanePoints;
+    } else {
+      r.FailValue("kind", "vertical_line, horizon or plane_points");
+    }
+    if (r.Has("camera") || obs->cameras.size() != 1) {
+      fact.camera = CameraOf(r, "camera", *obs);
+    }
+    const std::vector<double> uv = r.NumberArray("uv");
+    if (uv.size() != 4) r.FailValue("uv", "[u1, v1, u2, v2]: two pixels");
+    fact.uv[0] = Eigen::Vector2d(uv[0], uv[1]);
+    fact.uv[1] = Eigen::Vector2d(uv[2], uv[3]);
+    if ((fact.uv[0] - fact.uv[1]).norm() < 1.0) {
+      r.FailValue("uv", "two pixels at least a pixel apart");
+    }
+    fact.sigma_px = r.Has("sigma_px") ? r.PositiveNumber("sigma_px") : 1.0;
+    if (fact.kind == SceneFactKind::kPlanePoints) {
+      fact.distance = r.PositiveNumber("distance");
+      fact.sigma_distance = r.Has("sigma") ? r.NonNegativeNumber("sigma") : 0.0;
+    }
+    r.Finish();
+    obs->scene_facts.push_back(fact);
+  }
+}
+
 FlightObservations ParseFlight(const nlohmann::json& j, const std::string& file,
                                const std::string& path, const std::string& base_dir,
                                const Observations& obs) {
@@ -341,6 +381,18 @@ FlightObservations ParseFlight(const nlohmann::json& j, const std::string& file,
 }
 
 }  // namespace
+
+const char* SceneFactKindName(SceneFactKind kind) {
+  switch (kind) {
+    case SceneFactKind::kVerticalLine:
+      return "vertical_line";
+    case SceneFactKind::kHorizon:
+      return "horizon";
+    case SceneFactKind::kPlanePoints:
+      return "plane_points";
+  }
+  return "?";
+}
 
 Observations ParseObservations(const nlohmann::json& json, const std::string& file,
                                const std::string& base_dir,
@@ -413,6 +465,7 @@ Observations ParseObservations(const nlohmann::json& json, const std::string& fi
     }
     cp.Finish();
   }
+  if (root.Has("scene_facts")) ReadSceneFacts(root, &obs);
   const nlohmann::json& fj = root.Value("flights");
   if (!fj.is_array() || fj.empty()) {
     root.FailValue("flights", "a non-empty array of flights");

@@ -241,6 +241,81 @@ TEST(ClipFit, KnownCameraTightensCdToItsBound) {
   EXPECT_NEAR(calibrated.cd_sigma / r.cd_sigma, 1.0, 0.3);
 }
 
+// Facts a user clicks on a frame of the same clip, each pixel to 1 px: a
+// post's two ends, two points of the horizon, two points of the flight
+// plane 3 m apart (pixels of the true camera plus click noise).
+std::vector<SceneFactObservation> ClickedFacts(const CameraModel& cam, const Design& d,
+                                               unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  auto click = [&](const Vec3<double>& p_W) {
+    Eigen::Vector2d uv;
+    EXPECT_TRUE(ProjectPoint(cam, p_W, &uv));
+    return Eigen::Vector2d(uv[0] + n01(rng), uv[1] + n01(rng));
+  };
+  const Vec3<double> c(2.4, -d.distance, 2.6);
+  auto far = [&](double az_deg) {
+    const double a = (d.yaw_deg + az_deg) * kDeg;
+    return click(c + 1e5 * Vec3<double>(std::sin(a), std::cos(a), 0.0));
+  };
+  std::vector<SceneFactObservation> facts(3);
+  facts[0].kind = SceneFactKind::kVerticalLine;
+  facts[0].uv[0] = click({4.0, 3.0, 0.2});
+  facts[0].uv[1] = click({4.0, 3.0, 3.05});
+  facts[1].kind = SceneFactKind::kHorizon;
+  facts[1].uv[0] = far(-20.0);
+  facts[1].uv[1] = far(18.0);
+  facts[2].kind = SceneFactKind::kPlanePoints;
+  facts[2].uv[0] = click({0.5, 0.0, 1.0});
+  facts[2].uv[1] = click({3.5, 0.0, 1.0});
+  facts[2].distance = 3.0;
+  facts[2].sigma_distance = 0.01;
+  for (std::size_t i = 0; i < facts.size(); ++i) {
+    facts[i].key = "fact " + std::to_string(i);
+    facts[i].source = "(test) fact " + std::to_string(i);
+  }
+  return facts;
+}
+
+TEST(ClipFit, ClickedFactsPinTheCameraAndShrinkTheSigma) {
+  const Design d;
+  const Scenario truth = FreeThrow(0.12, 0.0);
+  const CameraModel cam = TrueCamera(d);
+  const Track track = MakeTrack(truth, cam, d, 41);
+  ClipFitOptions o = BallOptions();
+  o.free_cm = false;
+  const ClipFitResult without = FitClip(track, "(no facts)", o);
+  ASSERT_TRUE(without.fit.converged);
+  o.scene_facts = ClickedFacts(cam, d, 42);
+  const ClipFitResult with = FitClip(track, "(facts)", o);
+  ASSERT_TRUE(with.fit.converged) << ClipSummary(with);
+  const FitParameter* cd = Find(with.fit, "cd");
+  std::printf("[ clip     ] cd %.4f +- %.4f without facts, %.4f +- %.4f with three\n",
+              Find(without.fit, "cd")->value, without.cd_sigma, cd->value, with.cd_sigma);
+  EXPECT_LT(with.cd_sigma, 0.7 * without.cd_sigma);
+  EXPECT_LT(std::abs(cd->value - 0.12), 2.0 * cd->sigma_scaled);
+  // The camera's pitch and roll come back within 2 sigma, their sigmas now
+  // those of the clicks (a fraction of a degree); the distance within 2
+  // sigma (the plane points give the scale f / Z, as gravity does, not Z).
+  const double truth_of[] = {d.pitch_deg, d.roll_deg, d.distance};
+  const char* names[] = {"pitch_deg", "roll_deg", "distance"};
+  for (int i = 0; i < 3; ++i) {
+    const FitParameter* p = Find(with.fit, std::string("camera.phone.") + names[i]);
+    ASSERT_NE(p, nullptr) << names[i];
+    const FitParameter* p0 = Find(without.fit, std::string("camera.phone.") + names[i]);
+    std::printf("[ clip     ]   %s %.3f +- %.3f (truth %.3f; without facts %.3f +- %.3f)\n",
+                names[i], p->value, p->sigma_scaled, truth_of[i], p0->value, p0->sigma_scaled);
+    EXPECT_LT(std::abs(p->value - truth_of[i]), 2.0 * p->sigma_scaled) << names[i];
+    if (i < 2) EXPECT_LT(p->sigma_scaled, 0.3) << names[i];
+  }
+  // Each fact is reported with its misfit, within 3 sigma.
+  ASSERT_EQ(with.fit.scene_facts.size(), 3u);
+  for (const SceneFactFitResidual& f : with.fit.scene_facts) {
+    for (double z : f.z) EXPECT_LT(std::abs(z), 3.0) << f.kind;
+  }
+  EXPECT_TRUE(with.report["residuals"].contains("scene_facts"));
+}
+
 TEST(ClipFit, SharperVideoShrinksTheSigmaAsTheBoundSays) {
   const Scenario truth = FreeThrow(0.12, 0.0);
   ClipFitOptions o = BallOptions();

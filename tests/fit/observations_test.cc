@@ -259,6 +259,51 @@ TEST_F(ObservationFiles, UnknownKey) {
   ExpectRefused(j, {"'flights[0].free_launch[1]'"});
 }
 
+TEST_F(ObservationFiles, SceneFacts) {
+  json j = Good();
+  j["scene_facts"] = {
+      {{"kind", "vertical_line"}, {"uv", {960, 100, 962, 900}}},
+      {{"kind", "horizon"}, {"camera", "side"}, {"uv", {10, 530, 1900, 545}}, {"sigma_px", 2}},
+      {{"kind", "plane_points"},
+       {"uv", {200, 800, 1700, 790}},
+       {"distance", 6.5},
+       {"sigma", 0.02}}};
+  const Observations obs = LoadObservations(Write("facts.json", j));
+  ASSERT_EQ(obs.scene_facts.size(), 3u);
+  EXPECT_EQ(obs.scene_facts[0].kind, SceneFactKind::kVerticalLine);
+  EXPECT_EQ(obs.scene_facts[0].sigma_px, 1.0);  // the default
+  EXPECT_EQ(obs.scene_facts[1].sigma_px, 2.0);
+  EXPECT_EQ(obs.scene_facts[2].distance, 6.5);
+  EXPECT_EQ(obs.scene_facts[2].sigma_distance, 0.02);
+  EXPECT_EQ(obs.scene_facts[1].uv[1], Eigen::Vector2d(1900, 545));
+  EXPECT_EQ(obs.scene_facts[2].key, "scene_facts[2]");
+  // Mistakes, each named by its key.
+  json bad = j;
+  bad["scene_facts"][0]["kind"] = "post";
+  ExpectRefused(bad, {"'scene_facts[0].kind'", "vertical_line"});
+  bad = j;
+  bad["scene_facts"][1]["uv"] = {1, 2, 3};
+  ExpectRefused(bad, {"'scene_facts[1].uv'"});
+  bad = j;
+  bad["scene_facts"][1]["uv"] = {1, 2, 1.2, 2.1};
+  ExpectRefused(bad, {"'scene_facts[1].uv'", "apart"});
+  bad = j;
+  bad["scene_facts"][2].erase("distance");
+  ExpectRefused(bad, {"'scene_facts[2].distance'"});
+  bad = j;
+  bad["scene_facts"][1]["camera"] = "top";
+  ExpectRefused(bad, {"'scene_facts[1].camera'", "top"});
+  bad = j;
+  bad["scene_facts"][0]["sigma_px"] = 0;
+  ExpectRefused(bad, {"'scene_facts[0].sigma_px'"});
+  bad = j;
+  bad["scene_facts"][0]["colour"] = "red";
+  ExpectRefused(bad, {"unknown key", "'scene_facts[0].colour'"});
+  bad = j;
+  bad["scene_facts"] = {{"kind", "horizon"}};
+  ExpectRefused(bad, {"'scene_facts"});
+}
+
 TEST_F(ObservationFiles, YAtPlaneNeedsAPlaneEvent) {
   json j = Good();
   j["flights"][0]["endpoints"]["y_at_plane"] = {{"value", 1.0}, {"sigma", 0.1}};

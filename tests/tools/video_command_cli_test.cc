@@ -91,6 +91,11 @@ TEST(VideoCommand, BadInputExitsTwoNamingTheArgument) {
       {"lob.mp4 --ball basketball --mass -1", "--mass"},
       {"nowhere.mp4 --ball basketball", "nowhere.mp4"},
       {"lob.mp4 --ball basketball --free-cm --no-cm", "--no-cm"},
+      {"lob.mp4 --ball basketball --vertical 1,2,3", "--vertical"},
+      {"lob.mp4 --ball basketball --horizon 1,2,1.5,2.5", "--horizon"},
+      {"lob.mp4 --ball basketball --plane-points 1,2,300,4,-1", "--plane-points"},
+      {"lob.mp4 --ball basketball --plane-points 1,2,300,x,1", "--plane-points"},
+      {"lob.mp4 --ball basketball --vertical 1,2,3,400 --click-sigma 0", "--click-sigma"},
   };
   for (const Case& c : cases) {
     const RunResult r = RunAerofit("video " + c.args + " --out bad.json", dir);
@@ -166,6 +171,30 @@ TEST(VideoCommand, CalibrateFromTheBallsFlight) {
   EXPECT_NEAR(f / std::abs(d), 100.0, 8.0);
   r = RunAerofit("video track.json --ball basketball --camera cam.json --out refit.json", dir);
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  // With facts clicked on a frame of the side camera (f = 1000 px, 10 m
+  // out, 1.5 m up, square on): the horizon at its eye level, a vertical
+  // through the image's middle, and two points of the flight plane 6 m
+  // apart. The fitted camera agrees with them, and its pitch and roll are
+  // now known to a fraction of a degree.
+  r = RunAerofit(
+      "calibrate --track track.json --diameter 0.2434 --out cam_facts.json"
+      " --horizon 100,359.5,1200,359.5 --vertical 639.5,100,639.5,600"
+      " --plane-points 339.5,359.5,939.5,359.5,6",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json cf = nlohmann::json::parse(ReadText(dir + "/cam_facts.json"));
+  const auto& entries = cf["_calibration"]["entries"];
+  for (const char* angle : {"pitch_deg", "roll_deg"}) {
+    EXPECT_LT(std::abs(entries[angle]["value"].get<double>()), 0.5) << angle << "\n" << r.output;
+    EXPECT_LT(entries[angle]["sigma"].get<double>(), 0.2) << angle;
+  }
+  EXPECT_NEAR(cf["K"][0][0].get<double>() / std::abs(entries["distance"]["value"].get<double>()),
+              100.0, 3.0);
+  EXPECT_NE(r.output.find("horizon"), std::string::npos) << r.output;
+  // Facts without a track are refused.
+  r = RunAerofit("calibrate --horizon 100,359.5,1200,359.5 --plane plane.json --out bad.json", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--track"), std::string::npos) << r.output;
 }
 
 }  // namespace

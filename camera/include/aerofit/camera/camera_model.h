@@ -42,6 +42,34 @@ struct CameraModel {
 // axis), or behind it, have no image.
 inline constexpr double kMinCameraDepth = 1e-6;
 
+// OpenCV's distortion of normalised image coordinates (x, y) -> (x_d, y_d),
+// with dist = k1 k2 p1 p2 k3 (above).
+template <typename T>
+void Distort(const Eigen::Matrix<double, 5, 1>& dist, const T& x, const T& y, T* x_d, T* y_d) {
+  const double k1 = dist[0], k2 = dist[1], p1 = dist[2], p2 = dist[3], k3 = dist[4];
+  const T r2 = x * x + y * y;
+  const T radial = T(1.0) + r2 * (k1 + r2 * (k2 + r2 * k3));
+  const T xy = x * y;
+  *x_d = x * radial + xy * (2.0 * p1) + (r2 + x * x * 2.0) * p2;
+  *y_d = y * radial + (r2 + y * y * 2.0) * p1 + xy * (2.0 * p2);
+}
+
+// Its inverse by fixed-point iteration (as cv::undistortPoints): exact to
+// rounding within a few iterations for phone-like distortion; a fixed count,
+// so that Jets flow through it smoothly.
+template <typename T>
+void Undistort(const Eigen::Matrix<double, 5, 1>& dist, const T& x_d, const T& y_d, T* x, T* y) {
+  *x = x_d;
+  *y = y_d;
+  if (dist.isZero()) return;
+  for (int i = 0; i < 20; ++i) {
+    T xd, yd;
+    Distort(dist, *x, *y, &xd, &yd);
+    *x = *x - (xd - x_d);
+    *y = *y - (yd - y_d);
+  }
+}
+
 // Projects a world point; returns false (and leaves *uv alone) when the point
 // is behind the camera (z_C <= kMinCameraDepth).
 template <typename T>
@@ -52,15 +80,8 @@ bool ProjectPoint(const CameraModel& cam, const Eigen::Matrix<T, 3, 1>& p_W,
     p_C[i] = p_W[0] * cam.R(i, 0) + p_W[1] * cam.R(i, 1) + p_W[2] * cam.R(i, 2) + cam.t[i];
   }
   if (!(ValueOf(p_C[2]) > kMinCameraDepth)) return false;
-  const T x = p_C[0] / p_C[2];
-  const T y = p_C[1] / p_C[2];
-  const double k1 = cam.dist[0], k2 = cam.dist[1], p1 = cam.dist[2], p2 = cam.dist[3],
-               k3 = cam.dist[4];
-  const T r2 = x * x + y * y;
-  const T radial = T(1.0) + r2 * (k1 + r2 * (k2 + r2 * k3));
-  const T xy = x * y;
-  const T x_d = x * radial + xy * (2.0 * p1) + (r2 + x * x * 2.0) * p2;
-  const T y_d = y * radial + (r2 + y * y * 2.0) * p1 + xy * (2.0 * p2);
+  T x_d, y_d;
+  Distort(cam.dist, T(p_C[0] / p_C[2]), T(p_C[1] / p_C[2]), &x_d, &y_d);
   (*uv)[0] = x_d * cam.K(0, 0) + y_d * cam.K(0, 1) + cam.K(0, 2);
   (*uv)[1] = y_d * cam.K(1, 1) + cam.K(1, 2);
   return true;

@@ -104,17 +104,32 @@ Vec3<T> CameraFramePoint(const T* block, const Vec3<T>& p_W) {
 template <typename T>
 Eigen::Matrix<T, 2, 1> DistortToPixel(const CameraModel& base, const T* block, const T& x,
                                       const T& y) {
-  const double k1 = base.dist[0], k2 = base.dist[1], p1 = base.dist[2], p2 = base.dist[3],
-               k3 = base.dist[4];
-  const T r2 = x * x + y * y;
-  const T radial = T(1.0) + r2 * (k1 + r2 * (k2 + r2 * k3));
-  const T xy = x * y;
-  const T x_d = x * radial + xy * (2.0 * p1) + (r2 + x * x * 2.0) * p2;
-  const T y_d = y * radial + (r2 + y * y * 2.0) * p1 + xy * (2.0 * p2);
+  T x_d, y_d;
+  Distort(base.dist, x, y, &x_d, &y_d);
   const double aspect = base.K(1, 1) / base.K(0, 0), skew = base.K(0, 1) / base.K(0, 0);
   const T& f = block[kFocal];
   return Eigen::Matrix<T, 2, 1>(f * (x_d + skew * y_d) + block[kPrincipalU],
                                 f * aspect * y_d + block[kPrincipalV]);
+}
+
+// The direction, in the camera frame C, of the ray through pixel `uv` under
+// the block's intrinsics and the base camera's distortion (DistortToPixel
+// undone): (x, y, 1) with (x, y) the undistorted normalised coordinates.
+template <typename T>
+Vec3<T> PixelRay(const CameraModel& base, const T* block, const Eigen::Vector2d& uv) {
+  const double aspect = base.K(1, 1) / base.K(0, 0), skew = base.K(0, 1) / base.K(0, 0);
+  const T& f = block[kFocal];
+  const T y_d = (T(uv[1]) - block[kPrincipalV]) / (f * aspect);
+  const T x_d = (T(uv[0]) - block[kPrincipalU]) / f - skew * y_d;
+  T x, y;
+  Undistort(base.dist, x_d, y_d, &x, &y);
+  return Vec3<T>(x, y, T(1.0));
+}
+
+// The world's up (+z_W) in the camera frame of the block's pose.
+template <typename T>
+Vec3<T> CameraFrameUp(const T* block) {
+  return CameraRotation(block[kYaw], block[kCameraPitch], block[kRoll]).col(2);
 }
 
 // ProjectPoint (camera_model.h) with the camera of the block. False when the

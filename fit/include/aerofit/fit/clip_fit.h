@@ -70,7 +70,10 @@ struct ClipFitOptions {
   std::optional<double> focal_px;      // a known focal length instead
   bool free_gravity = false;           // fit g too (a consistency check)
   std::optional<bool> free_cm;         // absent: decided by the information
-  double rho = 1.2;                    // kg/m^3
+  // Facts clicked in the clip's frames (a vertical line, the horizon, two
+  // points of the flight plane): residuals on the camera (camera 0).
+  std::vector<SceneFactObservation> scene_facts;
+  double rho = 1.2;  // kg/m^3
   int max_iterations = 200;
   std::function<void(const std::string&)> progress;  // one line per step
 };

@@ -89,6 +89,16 @@ struct FlightFitResiduals {
   std::vector<PixelResidualOfFrame> frames;  // pixels, in time order per camera
 };
 
+// How the fitted camera agrees with a fact clicked in its frames
+// (observations.h, SceneFactObservation): the misfit of each of its
+// residuals in its own units (degrees for the line and the horizon, metres
+// for plane points) and in sigmas.
+struct SceneFactFitResidual {
+  std::string key, kind, camera;
+  std::vector<double> misfit, sigma, z;
+  std::string unit;  // "deg" or "m"
+};
+
 // The classical (frontal-area) CD and CL of a fit, with sigmas
 // (classical_estimate.h).
 struct ClassicalEstimate {
@@ -131,6 +141,7 @@ struct FitResult {
   std::map<std::string, std::array<bool, 3>> coefficient_free;
   std::map<std::string, ElementFamily> coefficient_families;
   std::vector<FlightFitResiduals> flight_residuals;
+  std::vector<SceneFactFitResidual> scene_facts;
   std::vector<std::string> warnings, downweighted, notes;
 
   // Each flight's scenario with the fitted coefficients and launch.

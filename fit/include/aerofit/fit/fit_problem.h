@@ -41,11 +41,12 @@ struct FitFlight {
   std::string block;  // the key of its coefficient block
 };
 
-enum class ObservationKind { kEndpoints, kPoints, kPixels, kPrior };
+enum class ObservationKind { kEndpoints, kPoints, kPixels, kPrior, kSceneFact };
 
 // What one residual measures: an endpoint [m or s], a coordinate of a world
-// point [m], of a pixel [px], or an apparent size [px]; or a prior.
-enum class ResidualQuantity { kEndpoint, kPoint, kPixel, kSize, kPrior };
+// point [m], of a pixel [px], or an apparent size [px]; a prior, or a
+// scene fact (scene_fact_residual.h).
+enum class ResidualQuantity { kEndpoint, kPoint, kPixel, kSize, kPrior, kSceneFact };
 
 // One residual block of the problem, and what it measures.
 struct ResidualBlock {
@@ -95,6 +96,8 @@ class FitProblem {
   // The camera of a camera block with its current values.
   CameraModel FittedCamera(int block) const;
   const std::vector<ResidualBlock>& residual_blocks() const { return residual_blocks_; }
+  // The observation files, in the order of ParameterBlock::file.
+  const std::vector<const Observations*>& files() const { return files_; }
   std::vector<ResidualBlock>& residual_blocks() { return residual_blocks_; }
 
   // Makes the block constant, or variable with a subset manifold over its

@@ -63,6 +63,31 @@ struct GaussianPrior {
   double mean = 0.0, sigma = 1.0;  // in the launch block's units
 };
 
+// A fact about the scene read off a frame of one camera (FORMATS.md
+// `scene_facts`): two clicked pixels, each to sigma_px in u and v.
+//   kVerticalLine  the image of a vertical line (a post, a wall's edge):
+//                  the camera's roll and pitch
+//   kHorizon       two points on the horizon (the vanishing line of the
+//                  level ground, at eye height; not a distant hill): pitch
+//                  and roll
+//   kPlanePoints   two points in the flight plane `distance` metres apart:
+//                  the scale, hence the plane's distance
+// The fit (fit/scene_fact_residual.h) adds them as residuals on the camera.
+enum class SceneFactKind { kVerticalLine, kHorizon, kPlanePoints };
+const char* SceneFactKindName(SceneFactKind kind);  // "vertical_line", ...
+
+struct SceneFactObservation {
+  SceneFactKind kind = SceneFactKind::kVerticalLine;
+  int camera = 0;  // index into Observations::cameras
+  Eigen::Vector2d uv[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  double sigma_px = 1.0;
+  double distance = 0.0, sigma_distance = 0.0;  // kPlanePoints [m]
+  std::string key;                              // JSON path, for reports
+  std::string source;                           // "FILE: key 'PATH'", for errors
+  // Residuals it adds: one per horizon point, one for the others.
+  int residual_count() const { return kind == SceneFactKind::kHorizon ? 2 : 1; }
+};
+
 struct FlightObservations {
   std::string name;
   std::string object;  // coefficients can be shared or fitted per object
@@ -100,6 +125,7 @@ struct Observations {
   // Gaussian priors on camera quantities (camera_parameters.h), by camera
   // index and block index, in block units.
   std::map<int, std::map<int, GaussianPrior>> camera_priors;
+  std::vector<SceneFactObservation> scene_facts;
   std::vector<FlightObservations> flights;
   std::vector<std::string> notes;
 };
