@@ -9,7 +9,8 @@
 # report; then every libFuzzer target for AEROFIT_FUZZ_SECONDS (default 10)
 # seconds (tools/fuzz.sh, in build-fuzz). Under ASan two slow tests run at a
 # reduced size: AEROFIT_MONTE_CARLO_FITS (60 of 400 fits), AEROFIT_SOAK_RUNS
-# (60 of the soak's 300 command-line runs).
+# (60 of the soak's 300 command-line runs), and five slow tests that add no
+# code path to it are left to the Release suite (asan_skip below).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 start=$SECONDS
@@ -24,7 +25,14 @@ if [[ "$hardening" == 1 ]]; then
   bash tools/check_format.sh
 fi
 phase "Release build"
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+# Through ccache when it is there (tools/setup.sh installs it): the test
+# PackageConsumerWithoutVision builds the libraries again without vision,
+# and finds them in the cache instead of compiling them a second time.
+launcher=()
+if command -v ccache > /dev/null && [[ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ]]; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build build -j"$(nproc)"
 phase "Release tests"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
@@ -48,9 +56,18 @@ if ! command -v llvm-symbolizer > /dev/null && [[ -x /usr/bin/llvm-symbolizer-14
 fi
 # The package consumer links the sanitized static libraries: same compiler,
 # and the sanitizer runtimes.
+# Left out here, having run in the Release suite, because they test no code
+# path the sanitized suite does not already run and cost a fifth of its time:
+# the README guide (each of its commands has its own command-line test), the
+# package consumer (packaging, not memory), the two statistical checks of
+# `aerofit video` on a rendered clip (the same track-and-fit path runs in
+# VideoCommand.CalibrateFromTheBallsFlight and .AnArcTooShort...) and the
+# tracker's sigma check on a rendered mp4 (its code runs in every tracker
+# test).
+asan_skip='^(ReadmeGuide\.EveryCommandRunsInOrder$|PackageConsumer$|VideoCommand\.UncalibratedPhoneClip|VideoCommand\.KnownCamera|SigmaCheckTest\.RenderedMp4)'
 CXX=clang++ LDFLAGS="-fsanitize=address,undefined" \
   AEROFIT_MONTE_CARLO_FITS=60 AEROFIT_SOAK_RUNS=60 \
-  ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "$asan_skip"
 
 phase "fuzzing"
 bash tools/fuzz.sh "${AEROFIT_FUZZ_SECONDS:-10}"

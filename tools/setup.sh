@@ -4,6 +4,9 @@
 set -euo pipefail
 pkgs=(
   build-essential cmake pkg-config
+  # Compiler cache: the second build of the libraries (the ctest
+  # PackageConsumerWithoutVision) reuses the first's objects.
+  ccache
   libeigen3-dev libceres-dev libopencv-dev nlohmann-json3-dev libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libplplot-dev plplot-driver-cairo
