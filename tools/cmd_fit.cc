@@ -87,7 +87,8 @@ const bool registered = RegisterCommand(
            "optionally "
            "FLIGHT.speed; launch names given here replace each flight's free_launch.\n"
            "Camera quantities: camera.[NAME.]ENTRY with ENTRY focal, cx, cy, distance,\n"
-           "yaw_deg, pitch_deg, roll_deg, x, height, or the groups pose, intrinsics, all\n"
+           "yaw_deg, pitch_deg, roll_deg, x, height, size_bias_px (a constant the tracker\n"
+           "adds to apparent sizes), or the groups pose, intrinsics, all (the geometry)\n"
            "(priors: the observations' camera_priors). Exactly what is named is free.");
        sub->add_option("observations", o->files, "Observation files (aerofit.observations/1)")
            ->required();

@@ -6,8 +6,9 @@
 namespace aerofit {
 
 const char* CameraIndexName(int index) {
-  static const char* names[kCameraBlockSize] = {
-      "focal", "cx", "cy", "distance", "yaw_deg", "pitch_deg", "roll_deg", "x", "height"};
+  static const char* names[kCameraBlockSize] = {"focal",   "cx",          "cy",       "distance",
+                                                "yaw_deg", "pitch_deg",   "roll_deg", "x",
+                                                "height",  "size_bias_px"};
   return names[index];
 }
 
@@ -32,7 +33,7 @@ std::array<double, kCameraBlockSize> CameraBlockOf(const CameraModel& camera) {
   const Eigen::Vector3d d0 = f.cross(r0);
   const double roll = std::atan2(r.dot(d0), r.dot(r0));
   const Eigen::Vector3d c = -R.transpose() * camera.t;  // p_WC
-  return {camera.K(0, 0), camera.K(0, 2), camera.K(1, 2), -c[1], yaw, pitch, roll, c[0], c[2]};
+  return {camera.K(0, 0), camera.K(0, 2), camera.K(1, 2), -c[1], yaw, pitch, roll, c[0], c[2], 0.0};
 }
 
 CameraModel CameraWithBlock(const CameraModel& base, const double* block) {

@@ -3,6 +3,7 @@
 #include <ceres/jet.h>
 
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "aerofit/core/classical_coefficients.h"
@@ -80,6 +81,15 @@ std::vector<ClassicalEstimate> ClassicalEstimates(FitProblem& problem,
     if (e.cd > 0.0 && e.reference_area > 0.0) {
       e.ballistic = mass / (e.cd * e.reference_area);
       e.ballistic_sigma = e.ballistic * e.cd_sigma / e.cd;
+    } else if (e.reference_area > 0.0) {
+      // No drag seen: the coefficient is unbounded above, not 0 +- 0.
+      e.ballistic = std::numeric_limits<double>::infinity();
+      e.ballistic_sigma = std::nan("");
+    }
+    // A one-sided 95% lower bound (the drag at most cd + 1.645 sigma), which
+    // is what a flight that barely slows says.
+    if (e.reference_area > 0.0 && e.cd + 1.645 * e.cd_sigma > 0.0) {
+      e.ballistic_lower_95 = mass / ((e.cd + 1.645 * e.cd_sigma) * e.reference_area);
     }
     out.push_back(e);
   }

@@ -18,6 +18,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr char kCameraName[] = "phone";
+// The prior on the tracker's constant size bias [px]: its edge radius on
+// rendered mp4 clips at 852x480 is off by +0.06 px (a 22 px ball) to +0.09 px
+// (a 6.5 px ball), against a per-frame sigma of 0.1 px, which over 50 frames
+// would read as a 1-2% error in the scale that gravity does not share.
+constexpr double kSizeBiasSigmaPx = 0.1;
 // The launch point of the guessed world frame: the first used frame's ball
 // is at (0, 0, kLaunchHeight). The flight has no ground event, so the
 // height only names the origin.
@@ -349,6 +354,9 @@ Observations ClipObservations(const Track& track, const std::vector<Detection>& 
   if (res.focal_prior_sigma > 0) {
     obs.camera_priors[0][kFocal] = GaussianPrior{res.focal_prior, res.focal_prior_sigma};
   }
+  if (!res.camera_known) {
+    obs.camera_priors[0][kSizeBias] = GaussianPrior{0.0, kSizeBiasSigmaPx};
+  }
   obs.scene_facts = o.scene_facts;
   for (SceneFactObservation& f : obs.scene_facts) f.camera = 0;
   obs.flights.push_back(fl);
@@ -375,6 +383,14 @@ std::vector<std::string> Nuisances(const ClipFitOptions& o, const ClipFitResult&
     free.push_back(c + n);
   }
   if (!o.focal_px) free.push_back(c + "focal");
+  // The tracker's sizes may all be off by a constant (camera_parameters.h):
+  // fitted within its prior, so that size says how the distance changes
+  // more firmly than how large it is.
+  bool sizes = false;
+  for (const FlightObservations& f : res.observations.flights) {
+    for (const PixelObservation& p : f.pixels) sizes = sizes || p.has_radius();
+  }
+  if (sizes) free.push_back(c + "size_bias_px");
   return free;
 }
 
@@ -563,6 +579,12 @@ nlohmann::json ClipReport(const ClipFitResult& res, const ClipFitOptions& o,
   clip["cd_sigma"] = res.cd_sigma;
   clip["scene_facts"] = facts;
   if (!res.camera_known) {
+    clip["size_bias_prior"] = {
+        {"value", 0.0},
+        {"sigma", kSizeBiasSigmaPx},
+        {"why",
+         "the tracker's apparent sizes may all be off by a constant (on rendered mp4 "
+         "clips +0.06 to +0.09 px); camera.phone.size_bias_px is fitted within it"}};
     clip["focal_prior"] = {{"value", res.focal_prior},
                            {"sigma", res.focal_prior_sigma},
                            {"hfov_deg", o.focal_px ? nlohmann::json() : nlohmann::json(o.hfov_deg)},
@@ -610,8 +632,10 @@ std::string ClipSummary(const ClipFitResult& r) {
   if (r.camera_known) {
     out << "clip: camera given (held fixed)\n";
   } else {
-    out << Format("clip: camera guessed square on; focal prior %.0f +- %.0f px\n", r.focal_prior,
-                  r.focal_prior_sigma);
+    out << Format(
+        "clip: camera guessed square on; focal prior %.0f +- %.0f px; the tracker's size bias "
+        "fitted within 0 +- %.2f px\n",
+        r.focal_prior, r.focal_prior_sigma, kSizeBiasSigmaPx);
   }
   out << Format("clip: image scale from size %.1f +- %.1f px/m, from gravity %.1f +- %.1f px/m",
                 r.scale_from_size.value, r.scale_from_size.sigma, r.scale_from_gravity.value,

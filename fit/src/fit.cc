@@ -195,10 +195,13 @@ void SetHonestSigmas(FitResult* out) {
     if (!c.mass_known) {
       out->warnings.push_back(
           "the mass of " + c.object +
-          " is not known: the flight determines cd / mass, not cd; the ballistic coefficient "
-          "m / (CD A) = " +
-          Fmt(c.ballistic) + " +- " + Fmt(c.ballistic_sigma * out->sigma_scale, 3) +
-          " kg/m^2 is what it says (the cd shown assumes " + Fmt(c.mass) + " kg)");
+          " is not known: the flight determines cd / mass, not cd; the ballistic coefficient " +
+          (std::isfinite(c.ballistic)
+               ? "m / (CD A) = " + Fmt(c.ballistic) + " +- " +
+                     Fmt(c.ballistic_sigma * out->sigma_scale, 3) + " kg/m^2"
+               : std::string("m / (CD A) is unbounded (no drag seen), at least ") +
+                     Fmt(c.ballistic_lower_95) + " kg/m^2 (95%)") +
+          " is what it says (the cd shown assumes " + Fmt(c.mass) + " kg)");
     }
   }
 }

@@ -58,7 +58,8 @@ nlohmann::json ClassicalJson(const FitResult& r) {
                         {"at", "launch of " + c.flight + ", |V| = " + Fmt(c.speed) + " m/s"},
                         {"mass_known", c.mass_known},
                         {"ballistic_coefficient", Finite(c.ballistic)},
-                        {"ballistic_coefficient_sigma", Finite(c.ballistic_sigma)}};
+                        {"ballistic_coefficient_sigma", Finite(c.ballistic_sigma)},
+                        {"ballistic_coefficient_lower_95", Finite(c.ballistic_lower_95)}};
     if (r.sigma_scale > 1.0) {
       j["cd_sigma_scaled"] = Finite(c.cd_sigma * r.sigma_scale);
       j["cl_sigma_scaled"] = Finite(c.cl_sigma * r.sigma_scale);

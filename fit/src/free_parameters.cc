@@ -100,13 +100,16 @@ std::vector<std::string> MarkFreeParameters(const std::vector<std::string>& free
     } else if (what == "intrinsics") {
       entries = {kFocal, kPrincipalU, kPrincipalV};
     } else if (what == "all") {
-      for (int i = 0; i < kCameraBlockSize; ++i) entries.push_back(i);
+      // The geometry: the size bias only by its name.
+      for (int i = 0; i < kCameraGeometrySize; ++i) entries.push_back(i);
     } else if (CameraIndexOf(what) >= 0) {
       entries = {CameraIndexOf(what)};
     } else {
-      throw InputError("--free " + e.text +
-                       ": expected camera.[NAME.]ENTRY with ENTRY one of focal, cx, cy, distance, "
-                       "yaw_deg, pitch_deg, roll_deg, x, height, pose, intrinsics or all");
+      throw InputError(
+          "--free " + e.text +
+          ": expected camera.[NAME.]ENTRY with ENTRY one of focal, cx, cy, distance, "
+          "yaw_deg, pitch_deg, roll_deg, x, height, size_bias_px, pose, intrinsics or all "
+          "(the geometry: all but size_bias_px)");
     }
     bool found = false;
     std::string known;

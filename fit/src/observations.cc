@@ -452,7 +452,7 @@ Observations ParseObservations(const nlohmann::json& json, const std::string& fi
         if (index < 0) {
           one.Fail(e.key(),
                    "camera priors are given for focal, cx, cy, distance, yaw_deg, pitch_deg, "
-                   "roll_deg, x or height");
+                   "roll_deg, x, height or size_bias_px");
         }
         JsonReader prior = one.Object(e.key());
         GaussianPrior g;

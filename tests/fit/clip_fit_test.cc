@@ -156,9 +156,10 @@ TEST(ClipFit, UncalibratedPhoneRecoversCdWithinTwoSigmaNearTheBound) {
   ASSERT_TRUE(bound.fit.converged);
   const FitParameter* cd_bound = Find(bound.fit, "cd");
   ASSERT_NE(cd_bound, nullptr);
-  // Noise-free pixels fit back the truth (to a tenth of its sigma: the
-  // solver stops on the valley's floor, which is flat along cd).
-  EXPECT_NEAR(cd_bound->value, 0.12, 0.1 * cd_bound->sigma);
+  // Noise-free pixels fit back the truth (to a sixth of its sigma: the
+  // solver stops on the valley's floor, which is flat along cd; 0.12 sigma
+  // with the size bias free).
+  EXPECT_NEAR(cd_bound->value, 0.12, 0.17 * cd_bound->sigma);
   const ClipFitResult r = FitClip(MakeTrack(no_cm, cam, d, 7), "(clip)", o);
   ASSERT_TRUE(r.fit.converged) << ClipSummary(r);
   const FitParameter* cd = Find(r.fit, "cd");
@@ -365,6 +366,37 @@ TEST(ClipFit, DecidesCmByTheInformation) {
   const ClipFitResult none = FitClip(MakeTrack(FreeThrow(0.12, 0.0), cam, d, 32), "(n)", o);
   EXPECT_FALSE(none.cm_free) << none.cm_decision;
   EXPECT_FALSE(none.cm_decision.empty());
+}
+
+// With the mass unknown the report gives the ballistic coefficient m/(CD A)
+// and its 95% lower bound; a flight with no drag gives an unbounded one (not
+// 0 +- 0) with a finite lower bound.
+TEST(ClipFit, UnknownMassGivesTheBallisticCoefficientAndItsLowerBound) {
+  const Design d;
+  const CameraModel cam = TrueCamera(d);
+  ClipFitOptions o = BallOptions();
+  o.mass.reset();
+  o.free_cm = false;
+  const ClipFitResult r = FitClip(MakeTrack(FreeThrow(0.12, 0.0), cam, d, 51), "(bc)", o);
+  ASSERT_TRUE(r.fit.converged);
+  ASSERT_EQ(r.fit.classical.size(), 1u);
+  const ClassicalEstimate& c = r.fit.classical[0];
+  EXPECT_FALSE(c.mass_known);
+  EXPECT_GT(c.ballistic, 0.0);
+  EXPECT_LT(c.ballistic_lower_95, c.ballistic);
+  EXPECT_GT(c.ballistic_lower_95, 0.0);
+  const ClipFitResult none = FitClip(MakeTrack(FreeThrow(0.0, 0.0), cam, d, 52, false), "(0)", o);
+  ASSERT_TRUE(none.fit.converged);
+  const ClassicalEstimate& z = none.fit.classical[0];
+  std::printf("[ clip     ] ballistic %.3g (lower %.3g); no drag: %.3g (lower %.3g) kg/m^2\n",
+              c.ballistic, c.ballistic_lower_95, z.ballistic, z.ballistic_lower_95);
+  EXPECT_TRUE(std::isfinite(z.ballistic_lower_95));
+  EXPECT_GT(z.ballistic_lower_95, c.ballistic_lower_95);
+  EXPECT_TRUE(!std::isfinite(z.ballistic) || z.ballistic > z.ballistic_lower_95);
+  for (const std::string& w : none.fit.warnings) {
+    EXPECT_EQ(w.find("= 0 +- 0"), std::string::npos) << w;
+  }
+  EXPECT_TRUE(none.report["classical"]["ball"].contains("ballistic_coefficient_lower_95"));
 }
 
 TEST(ClipFit, BadInputNamesTheOption) {

@@ -17,6 +17,11 @@
 //              down (the image content turns anticlockwise)
 //   7 x        the camera centre's downrange position x_W [m]
 //   8 height   the camera centre's height z_W [m]
+//   9 size_bias_px  not the camera's geometry but what its tracker adds to
+//              every apparent size [px] (measured = image + bias: an edge
+//              estimate on compressed video is off by a constant of order
+//              0.1 px, which 50 frames would otherwise read as a 1% scale);
+//              0 in CameraBlockOf, ignored by CameraWithBlock
 // With yaw = pitch = roll = 0 the camera looks along +y_W, square on to the
 // flight plane, with downrange to the right of the image and up at its top.
 //
@@ -44,7 +49,9 @@
 
 namespace aerofit {
 
-constexpr int kCameraBlockSize = 9;
+constexpr int kCameraBlockSize = 10;
+// The entries that are the camera's geometry (all but the size bias).
+constexpr int kCameraGeometrySize = 9;
 enum CameraIndex {
   kFocal = 0,
   kPrincipalU,
@@ -54,11 +61,12 @@ enum CameraIndex {
   kCameraPitch,
   kRoll,
   kCameraX,
-  kCameraHeight
+  kCameraHeight,
+  kSizeBias
 };
 
 // "focal", "cx", "cy", "distance", "yaw_deg", "pitch_deg", "roll_deg", "x",
-// "height".
+// "height", "size_bias_px".
 const char* CameraIndexName(int index);
 // Index of a name, or -1.
 int CameraIndexOf(const std::string& name);

@@ -107,8 +107,10 @@ struct ClassicalEstimate {
   double cd_sigma = 0.0, cl_sigma = 0.0;  // formal (NaN when not determined)
   double reference_area = 0.0, speed = 0.0;
   bool mass_known = true;
-  double mass = 0.0;                              // kg, known or assumed
-  double ballistic = 0.0, ballistic_sigma = 0.0;  // m / (CD A_ref), kg/m^2
+  double mass = 0.0;  // kg, known or assumed
+  // m / (CD A_ref) [kg/m^2] (infinite, sigma NaN, when cd is 0), and its
+  // one-sided 95% lower bound m / ((CD + 1.645 sigma) A_ref) (formal sigma).
+  double ballistic = 0.0, ballistic_sigma = 0.0, ballistic_lower_95 = 0.0;
 };
 
 struct FitResult {

@@ -6,14 +6,13 @@
 // camera block (camera_parameters.h: intrinsics and a readable pose, on the
 // camera file's distortion) images it:
 //   residual_k = w_k (uv(p(t_k - t0)) - uv_k) / sigma_k,              two per pixel,
-//   residual'_k = w_k (half_width(p(t_k - t0)) - r_k) / sigma_r,k      one per size,
+//   residual'_k = w_k (half_width(p(t_k - t0)) + b - r_k) / sigma_r,k  one per size,
 // where for a sphere uv is the centre of its exact image (a conic, not the
-// projected centre) and half_width that image's half-chord across the
-// measured direction (SphereImage), and for other bodies uv is the projected
-// centre of mass (a disc's image is near-symmetric about it) and there is no
-// size term. A point behind the camera makes the evaluation fail.
-// Parameter blocks: coefficients [3], launch [kLaunchBlockSize], camera
-// [kCameraBlockSize].
+// projected centre), half_width that image's support half-width across the
+// measured direction (SphereImage) and b the camera block's size_bias_px, and for other bodies uv
+// is the projected centre of mass (a disc's image is near-symmetric about it) and there is no size
+// term. A point behind the camera makes the evaluation fail. Parameter blocks: coefficients [3],
+// launch [kLaunchBlockSize], camera [kCameraBlockSize].
 #ifndef AEROFIT_FIT_PIXEL_RESIDUAL_H_
 #define AEROFIT_FIT_PIXEL_RESIDUAL_H_
 
@@ -75,7 +74,8 @@ class PixelResidual {
       residuals[out++] = T(w / o.sigma_px) * (uv[0] - T(o.uv[0]));
       residuals[out++] = T(w / o.sigma_px) * (uv[1] - T(o.uv[1]));
       if (sphere_ && o.has_radius()) {
-        residuals[out++] = T(w / o.sigma_radius_px) * (half_width - T(o.radius_px));
+        residuals[out++] =
+            T(w / o.sigma_radius_px) * (half_width + camera[kSizeBias] - T(o.radius_px));
       }
     }
     return true;
