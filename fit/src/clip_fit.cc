@@ -450,6 +450,16 @@ void FitWithAndWithoutCm(const ClipFitOptions& o, const std::vector<std::string>
   res->fit = std::move(chosen);
   for (const std::string& w : res->fit.warnings) res->warnings.push_back(w);
   for (const FitParameter& p : res->fit.parameters) {
+    // A size bias far outside its prior: the sizes and gravity disagree by
+    // more than a tracker's constant explains.
+    if (p.camera && p.index == kSizeBias && std::abs(p.value) > 3.0 * kSizeBiasSigmaPx) {
+      res->warnings.push_back(Format(
+          "the tracker's size bias comes out %.2f +- %.2f px, %.1f times its prior's sigma "
+          "(%.2f px): the ball's apparent size and gravity disagree on the scale more than a "
+          "tracker's constant explains (a wrong diameter, a ball leaving the plane, or a poor "
+          "size measurement)",
+          p.value, p.sigma_scaled, std::abs(p.value) / kSizeBiasSigmaPx, kSizeBiasSigmaPx));
+    }
     if (p.coefficient && EndsWith(p.name, "cd")) res->cd_sigma = p.sigma_scaled;
     if (p.coefficient && EndsWith(p.name, "cd") && !(p.sigma_scaled < p.value)) {
       res->cd_determined = false;
