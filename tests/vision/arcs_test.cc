@@ -88,6 +88,110 @@ TEST(ArcsTest, OneFreeFlightIsOneArc) {
   }
 }
 
+// A throw from the hand: for its first `hand` frames the ball is pushed,
+// its acceleration rising from 0 to what gives the release velocity, then it
+// flies as Synthetic's ball does. Noise sigma px per axis.
+Track FromTheHand(int hand, int frames, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  Track t;
+  t.video = "synthetic";
+  t.fps = kFps;
+  t.width = 852;
+  t.height = 480;
+  const double t_release = hand / kFps, g = 900, dt_fine = 1e-4;
+  const Eigen::Vector2d v_release(180, -600);
+  // a(t) = a_max t / t_release: v_release = a_max t_release / 2, plus
+  // gravity's share, which the hand carries too.
+  const Eigen::Vector2d a_max = 2.0 * (v_release - Eigen::Vector2d(0, g * t_release)) / t_release;
+  Eigen::Vector2d p(100, 430), v(0, 0);
+  double time = 0;
+  for (int k = 0; k < frames; ++k) {
+    while (time < k / kFps - 1e-12) {
+      Eigen::Vector2d a(0, g);
+      if (time < t_release) a += a_max * (time / t_release);
+      v += a * dt_fine;
+      p += v * dt_fine;
+      time += dt_fine;
+    }
+    TrackFrame f;
+    f.frame = k;
+    f.t = k / kFps;
+    f.status = TrackStatus::kDetected;
+    f.uv = p + Eigen::Vector2d(noise(rng), noise(rng));
+    f.sigma_px = std::max(sigma, 0.05);
+    f.radius_px = 11;
+    t.frames.push_back(f);
+  }
+  return t;
+}
+
+TEST(ArcsTest, TheHandsPushIsSplitOffTheFreeArc) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    Track t = FromTheHand(8, 40, 0.2, seed);
+    SplitArcs(&t);
+    const TrackArc* free = LongestFreeArc(t);
+    ASSERT_NE(free, nullptr) << Describe(t);
+    // Released at frame 8 (on both curves): the free arc starts within two
+    // frames of it (the push fades into the flight), and the hand's first
+    // seven frames are not in it.
+    EXPECT_GE(free->first_frame, 7) << "seed " << seed << Describe(t);
+    EXPECT_LE(free->first_frame, 10) << "seed " << seed << Describe(t);
+    EXPECT_EQ(free->last_frame, 39) << "seed " << seed << Describe(t);
+    for (int k = 0; k < 7; ++k) EXPECT_NE(t.frames[k].arc, free->index) << "frame " << k;
+  }
+}
+
+// A table-tennis smash at 30 fps: drag 3 g at the start, falling as the
+// ball slows (a = g - k |v| v), so the acceleration changes along the arc by
+// about its own size. None of it is a hand's push.
+TEST(ArcsTest, StrongDragIsNotTakenForAHand) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> noise(0.0, 0.2);
+    Track t;
+    t.fps = kFps;
+    t.width = 852;
+    t.height = 480;
+    const double g = 900, dt_fine = 1e-4;
+    Eigen::Vector2d p(60, 300), v(1300, -350);
+    const double k = 3.0 * g / v.squaredNorm();
+    double time = 0;
+    for (int f = 0; f < 24; ++f) {
+      while (time < f / kFps - 1e-12) {
+        const Eigen::Vector2d a = Eigen::Vector2d(0, g) - k * v.norm() * v;
+        v += a * dt_fine;
+        p += v * dt_fine;
+        time += dt_fine;
+      }
+      TrackFrame fr;
+      fr.frame = f;
+      fr.t = f / kFps;
+      fr.status = TrackStatus::kDetected;
+      fr.uv = p + Eigen::Vector2d(noise(rng), noise(rng));
+      fr.sigma_px = 0.2;
+      fr.radius_px = 4;
+      t.frames.push_back(fr);
+    }
+    SplitArcs(&t);
+    const TrackArc* free = LongestFreeArc(t);
+    ASSERT_NE(free, nullptr);
+    EXPECT_EQ(free->first_frame, 0) << "seed " << seed << Describe(t);
+  }
+}
+
+TEST(ArcsTest, AFreeFlightLosesNoFirstFrameToTheReleaseTest) {
+  int trimmed = 0;
+  for (unsigned seed = 1; seed <= 50; ++seed) {
+    Track t = Synthetic(40, false, 0.2, seed);
+    SplitArcs(&t);
+    ASSERT_EQ(t.arcs.size(), 1u) << "seed " << seed << Describe(t);
+    trimmed += t.arcs[0].first_frame != 0;
+  }
+  // A 3-sigma test on the first detection: about 1% of free flights lose it.
+  EXPECT_LE(trimmed, 2);
+}
+
 TEST(ArcsTest, ABounceSplitsTheTrackAtAnImpact) {
   Track t = Synthetic(60, true, 0.2);
   // The bounce: the first frame below the floor's approach.

@@ -12,6 +12,10 @@ namespace {
 constexpr int kStartDetections = 5;
 constexpr double kStraddleSigmas = 3.0;
 constexpr double kBlurShortfallRatio = 3.0;
+constexpr int kMaxRelease = 10;
+constexpr int kLocalDetections = 6;
+constexpr double kReleaseSigmas = 4.0;
+constexpr double kReleaseFraction = 2.0;
 
 // A parabola in time per image axis, fitted to detections, about time t0.
 struct Parabola {
@@ -71,6 +75,8 @@ double PredictionSigma(const Parabola& p, const Detection& j) {
 struct Arc {
   int first = 0, last = 0;  // indices into the detections, inclusive
   bool broken = false;      // ended at a detection off its parabola
+  int grown_from = 0;       // `first` before a release was trimmed off
+  int grown_to = 0;         // `last` before a catch was trimmed off
 };
 
 }  // namespace
@@ -112,7 +118,7 @@ void SplitArcs(Track* track, const ArcOptions& o) {
       ++i;
       continue;
     }
-    Arc arc{i, i + kStartDetections - 1, false};
+    Arc arc{i, i + kStartDetections - 1, false, i, 0};
     std::vector<int> outliers;
     int j = arc.last + 1;
     while (j < n) {
@@ -141,8 +147,60 @@ void SplitArcs(Track* track, const ArcOptions& o) {
     }
     // Outliers inside the arc belong to none of it.
     for (int k : outliers) d[k].pos = -1 - d[k].pos;
+    arc.grown_to = arc.last;
     arcs.push_back(arc);
     i = arc.last + 1;
+  }
+  // A release and a catch: the hand pushes the ball smoothly up to the
+  // moment it lets go (and takes it back as smoothly), so the arc may grow
+  // across it. What tells the push from the flight is the acceleration: a
+  // parabola through kLocalDetections detections at the arc's end, against
+  // the arc's own parabola fitted to its middle (all but a quarter, at most
+  // kMaxRelease detections, at either end). While they differ by more than
+  // kReleaseSigmas of the difference's sigma and by more than
+  // kReleaseFraction times the arc's acceleration, the end moves one
+  // detection inwards; the detections it leaves are the hand's (contacts,
+  // outside the arc). A hand that throws pushes with several g beyond
+  // gravity; drag changes a ball's acceleration along one arc by at most
+  // about its own size (a table-tennis ball slowing from 15 to 10 m/s: from
+  // 3 g of drag to 1.2 g, against a mean of 1.6 g); a gentle toss, whose hand
+  // moves with the ball at about g, cannot be told from drag and is not cut.
+  std::vector<int> released;
+  for (Arc& arc : arcs) {
+    std::vector<Detection> members;
+    std::vector<int> index;
+    for (int k = arc.first; k <= arc.last; ++k) {
+      if (d[k].pos < 0) continue;
+      members.push_back(d[k]);
+      index.push_back(k);
+    }
+    const int m = static_cast<int>(members.size());
+    const int probe = std::min(kMaxRelease, m / 4);
+    if (probe <= 0 || m - 2 * probe < kLocalDetections + 3) continue;
+    std::vector<double> sigmas;
+    for (const Detection& x : members) sigmas.push_back(x.sigma);
+    std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+    const double typical = sigmas[sigmas.size() / 2];
+    const Parabola middle = Fit(members, probe, m - probe);
+    // The acceleration is 2 c(2); its sigma per axis 2 sqrt(inv_normal(2, 2)) s.
+    auto acceleration_sigma = [&](const Parabola& p) {
+      return 2.0 * std::sqrt(p.inv_normal(2, 2)) * std::max(typical, p.rms);
+    };
+    const Eigen::Vector2d a_middle = 2.0 * middle.c.row(2).transpose();
+    auto pushed = [&](int begin) {
+      const Parabola local = Fit(members, begin, begin + kLocalDetections);
+      const double diff = (2.0 * local.c.row(2).transpose() - a_middle).norm();
+      const double sigma = std::hypot(acceleration_sigma(local), acceleration_sigma(middle));
+      return diff > kReleaseSigmas * sigma && diff > kReleaseFraction * a_middle.norm();
+    };
+    int first = 0, last = m - 1;
+    while (first < probe && pushed(first)) ++first;
+    while (m - 1 - last < probe && pushed(last - kLocalDetections + 1)) --last;
+    for (int k = 0; k < first; ++k) released.push_back(index[k]);
+    for (int k = last + 1; k < m; ++k) released.push_back(index[k]);
+    arc.first = index[first];
+    arc.last = index[last];
+    if (last < m - 1) arc.broken = true;  // a catch: the arc ends at a contact
   }
   // Arcs too short to be one are dropped.
   std::vector<Arc> kept;
@@ -168,6 +226,7 @@ void SplitArcs(Track* track, const ArcOptions& o) {
     track->arcs.push_back(ta);
   }
   for (Detection& x : d) x.pos = pos_of(static_cast<int>(&x - d.data()));
+  for (int k : released) track->frames[d[k].pos].contact = true;
   // Contacts: the boundary detections of each break.
   auto window_fit = [&](const Arc& arc, bool at_end, int skip) {
     const int m = std::min(o.window + 1, arc.last - arc.first + 1);
@@ -194,7 +253,7 @@ void SplitArcs(Track* track, const ArcOptions& o) {
     const Arc& arc = kept[a];
     if (!arc.broken) continue;
     if (straddles(arc, true)) track->frames[d[arc.last].pos].contact = true;
-    if (a + 1 >= kept.size() || kept[a + 1].first != arc.last + 1) continue;
+    if (a + 1 >= kept.size() || kept[a + 1].grown_from != arc.grown_to + 1) continue;
     const Arc& next = kept[a + 1];
     if (straddles(next, false)) track->frames[d[next.first].pos].contact = true;
     // An impact: the two parabolas meet between the boundary detections.

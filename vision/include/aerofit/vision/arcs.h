@@ -25,6 +25,13 @@
 // does not predict within 3 sigma_pred (with the arc's median sigma for the
 // detection's), or whose sigma_px is over 3 times the arc's median (the
 // tracker's blur-shortfall term: the motion changed within the exposure).
+// A release or a catch (a hand's push, which the arc may grow across):
+// while the acceleration of a parabola through six detections at an end of
+// the arc differs from that of the arc's middle by more than 4 sigma and by
+// more than twice its size, that end moves inwards (at most a quarter of the
+// arc, ten detections); the detections left are flagged contacts. A throwing
+// hand pushes with several g; drag changes a ball's acceleration along an
+// arc by less than its size; a gentle toss is not told from drag.
 #ifndef AEROFIT_VISION_ARCS_H_
 #define AEROFIT_VISION_ARCS_H_
 
