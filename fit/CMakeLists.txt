@@ -7,15 +7,19 @@ add_library(aerofit_fit
   src/classical_estimate.cc
   src/clip_fit.cc
   src/covariance_report.cc
+  src/design.cc
+  src/design_sweep.cc
   src/fit.cc
   src/fit_problem.cc
   src/fit_report.cc
   src/free_parameters.cc
   src/identifiability.cc
   src/parameter_block.cc
+  src/plan.cc
   src/robust_reweighting.cc
   src/invariance.cc
   src/statistics.cc
+  src/tracker_sigma.cc
   src/launch_parameters.cc
   src/observations.cc
   src/import_util.cc
