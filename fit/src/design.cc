@@ -15,6 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = std::numbers::pi / 180.0;
+// Limits that keep a plan to seconds (use --target for many throws).
+constexpr double kMaxFps = 10000.0;
+constexpr int kMaxFlights = 2000;
+constexpr double kMinRadiusPx = 1.0;
 
 std::string Resolve(const std::string& base_dir, const std::string& p) {
   if (p.empty() || fs::path(p).is_absolute() || base_dir.empty()) return p;
@@ -170,6 +174,7 @@ DesignCamera ReadCamera(JsonReader& r, const std::string& name, const std::strin
   dc.camera = CameraWithBlock(base, block.data());
   dc.camera.name = name;
   dc.fps = r.PositiveNumber("fps");
+  if (dc.fps > kMaxFps) r.FailValue("fps", "a frame rate up to 10000 fps");
   if (r.Has("exposure")) dc.exposure = r.NonNegativeNumber("exposure");
   if (dc.exposure * dc.fps > 1.0) r.FailValue("exposure", "an exposure no longer than 1 / fps");
   if (r.Has("t_first")) dc.t_first = r.NonNegativeNumber("t_first");
@@ -241,7 +246,12 @@ Design ParseDesign(const nlohmann::json& json, const std::string& file,
   } else {
     d.launches = {d.scenario.launch};
   }
-  if (root.Has("throws")) d.throws = root.Integer("throws", 1, 100000);
+  if (root.Has("throws")) d.throws = root.Integer("throws", 1, kMaxFlights);
+  if (d.launches.size() * d.throws > kMaxFlights) {
+    root.FailValue(root.Has("throws") ? "throws" : "launches",
+                   "at most " + std::to_string(kMaxFlights) +
+                       " flights (launches x throws); --target says how many throws a sigma needs");
+  }
   if (root.Has("duration")) d.duration = root.PositiveNumber("duration");
   const nlohmann::json& cj = root.Value("cameras");
   if (!cj.is_object() || cj.empty()) root.FailValue("cameras", "an object of named cameras");
@@ -371,8 +381,10 @@ Observations DesignObservations(const Design& d) {
       if (!ProjectPoint<double>(cam, p, &uv)) continue;
       const double depth = (cam.R * p + cam.t)[2];
       const double r_px = cam.K(0, 0) * s.body.size / depth;
-      // Inside the image, the whole object.
-      if (uv[0] < r_px || uv[1] < r_px || uv[0] > cam.width - 1 - r_px ||
+      // Inside the image, the whole object, and large enough for the
+      // tracker to find (its blobs are at least 1.5 px in radius, a blur
+      // streak's larger than the object).
+      if (r_px < kMinRadiusPx || uv[0] < r_px || uv[1] < r_px || uv[0] > cam.width - 1 - r_px ||
           uv[1] > cam.height - 1 - r_px) {
         continue;
       }
@@ -398,9 +410,10 @@ Observations DesignObservations(const Design& d) {
     }
     if (pixels.empty()) {
       const std::string key = d.launches.size() > 1 ? Index("launches", li) : "cameras";
-      throw InputError(d.file + ": key '" + key + "': no camera sees the flight (no frame " +
-                       "has the object in front of a camera and inside its image; check " +
-                       "the cameras' distance, yaw_deg, x, height and focal)");
+      throw InputError(
+          d.file + ": key '" + key + "': no camera sees the flight (no frame " +
+          "has the object in front of a camera, inside its image and at least 1 px in " +
+          "radius; check " + "the cameras' distance, yaw_deg, x, height and focal)");
     }
     for (int t = 0; t < d.throws; ++t) {
       FlightObservations f;

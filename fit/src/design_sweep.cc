@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <sstream>
 
@@ -80,12 +81,14 @@ Design SweptDesign(const Design& design, const std::string& quantity, double val
                      " is an observations file; sweeps need an aerofit.design/1 file");
   }
   Design d = design;
-  const std::string what = "--sweep " + quantity + "=" + std::to_string(value);
+  char text[64];
+  std::snprintf(text, sizeof text, "--sweep %s=%g", quantity.c_str(), value);
+  const std::string what = text;
   auto need = [&](bool ok, const std::string& expectation) {
     if (!ok) throw InputError(what + ": expected " + expectation);
   };
   if (quantity == "fps") {
-    need(value > 0, "a frame rate > 0");
+    need(value > 0 && value <= 10000, "a frame rate > 0, up to 10000 fps");
     for (DesignCamera& c : d.cameras) {
       c.fps = value;
       c.exposure = std::min(c.exposure, 1.0 / value);
@@ -118,7 +121,8 @@ Design SweptDesign(const Design& design, const std::string& quantity, double val
   } else if (quantity == "pitch_deg") {
     for (auto& l : d.launches) l.pitch = value * std::numbers::pi / 180.0;
   } else if (quantity == "throws") {
-    need(value >= 1 && value == std::floor(value) && value <= 100000, "throws from 1 to 100000");
+    need(value >= 1 && value == std::floor(value) && value * d.launches.size() <= 2000,
+         "throws from 1 to 2000 flights in all");
     d.throws = static_cast<int>(value);
   } else {
     throw InputError("--sweep " + quantity + ": unknown quantity");

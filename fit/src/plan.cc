@@ -59,10 +59,10 @@ bool InvertInformation(const Eigen::MatrixXd& I, Eigen::MatrixXd* out) {
   return true;
 }
 
-// The Jacobian of every residual block (the fit's order) as a dense matrix,
-// and the first row of each block.
-Eigen::MatrixXd DenseJacobian(FitProblem& problem, const std::vector<double*>& blocks,
-                              std::vector<int>* row_of_block) {
+// The Jacobian of every residual block (the fit's order), and the first row
+// of each block.
+ceres::CRSMatrix EvaluateJacobian(FitProblem& problem, const std::vector<double*>& blocks,
+                                  std::vector<int>* row_of_block) {
   ceres::Problem::EvaluateOptions eo;
   eo.parameter_blocks = blocks;
   eo.num_threads = 1;
@@ -79,11 +79,23 @@ Eigen::MatrixXd DenseJacobian(FitProblem& problem, const std::vector<double*>& b
         "the design's observations cannot be evaluated at the nominal values (a flight that "
         "never reaches its event, or a point behind a camera)");
   }
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int r = 0; r < crs.num_rows; ++r) {
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
+  return crs;
+}
+
+// The rows `rows` of the Jacobian at the columns `cols` (dense; a flight's
+// own part of a sparse matrix).
+Eigen::MatrixXd Submatrix(const ceres::CRSMatrix& J, const std::vector<int>& rows,
+                          const std::vector<int>& cols) {
+  std::map<int, int> position;
+  for (std::size_t b = 0; b < cols.size(); ++b) position[cols[b]] = static_cast<int>(b);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(rows.size(), cols.size());
+  for (std::size_t a = 0; a < rows.size(); ++a) {
+    for (int k = J.rows[rows[a]]; k < J.rows[rows[a] + 1]; ++k) {
+      const auto it = position.find(J.cols[k]);
+      if (it != position.end()) M(a, it->second) = J.values[k];
+    }
   }
-  return J;
+  return M;
 }
 
 // The information on the shared parameters per copy of the flights, each
@@ -91,7 +103,7 @@ Eigen::MatrixXd DenseJacobian(FitProblem& problem, const std::vector<double*>& b
 void SetSharedInformation(FitProblem& problem, const std::vector<double*>& blocks,
                           PlanResult* out) {
   std::vector<int> row_of_block;
-  const Eigen::MatrixXd J = DenseJacobian(problem, blocks, &row_of_block);
+  const ceres::CRSMatrix J = EvaluateJacobian(problem, blocks, &row_of_block);
   const int n = static_cast<int>(out->parameters.size());
   std::map<std::string, int> flight_of_name;
   for (std::size_t k = 0; k < problem.flights().size(); ++k) {
@@ -111,13 +123,6 @@ void SetSharedInformation(FitProblem& problem, const std::vector<double*>& block
   out->shared_information = Eigen::MatrixXd::Zero(ns, ns);
   out->prior_information = Eigen::MatrixXd::Zero(ns, ns);
   out->shared_ok = true;
-  auto columns = [&](const std::vector<int>& rows, const std::vector<int>& cols) {
-    Eigen::MatrixXd M(rows.size(), cols.size());
-    for (std::size_t a = 0; a < rows.size(); ++a) {
-      for (std::size_t b = 0; b < cols.size(); ++b) M(a, b) = J(rows[a], cols[b]);
-    }
-    return M;
-  };
   std::vector<std::vector<int>> rows_of_flight(problem.flights().size());
   std::vector<int> prior_rows;
   const auto& rbs = problem.residual_blocks();
@@ -126,13 +131,13 @@ void SetSharedInformation(FitProblem& problem, const std::vector<double*>& block
       (rbs[b].flight < 0 ? prior_rows : rows_of_flight[rbs[b].flight]).push_back(r);
     }
   }
-  const Eigen::MatrixXd Jp = columns(prior_rows, out->shared);
+  const Eigen::MatrixXd Jp = Submatrix(J, prior_rows, out->shared);
   out->prior_information = Jp.transpose() * Jp;
   for (std::size_t k = 0; k < rows_of_flight.size(); ++k) {
-    const Eigen::MatrixXd Js = columns(rows_of_flight[k], out->shared);
+    const Eigen::MatrixXd Js = Submatrix(J, rows_of_flight[k], out->shared);
     Eigen::MatrixXd schur = Js.transpose() * Js;
     if (!launch_columns[k].empty()) {
-      const Eigen::MatrixXd Jl = columns(rows_of_flight[k], launch_columns[k]);
+      const Eigen::MatrixXd Jl = Submatrix(J, rows_of_flight[k], launch_columns[k]);
       Eigen::MatrixXd Cinv;
       if (!InvertInformation(Jl.transpose() * Jl, &Cinv)) {
         out->shared_ok = false;
