@@ -39,7 +39,7 @@ aerofit_test_program(core_tests core aerofit::core Ceres::ceres)
 aerofit_test_program(camera_tests camera aerofit::camera aerofit::core Ceres::ceres)
 aerofit_test_program(fit_tests fit aerofit::fit aerofit::camera aerofit::core)
 if(TARGET aerofit_vision)
-  aerofit_test_program(vision_tests vision aerofit::vision aerofit::camera aerofit::core)
+  aerofit_test_program(vision_tests vision aerofit::vision aerofit::fit aerofit::camera aerofit::core)
 endif()
 if(AEROFIT_BUILD_TOOLS)
   # Command-line tests run the real aerofit program. Without the vision

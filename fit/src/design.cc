@@ -398,7 +398,8 @@ Observations DesignObservations(const Design& d) {
       px.t = times[k];
       px.uv = uv;
       px.camera = camera_of[k];
-      px.sigma_px = BlobCentroidSigma(d.tracker, r_px, r_px * d.tracker.aspect, blur);
+      px.sigma_px = BlobCentroidSigma(d.tracker, r_px, r_px * d.tracker.aspect, blur,
+                                      DetectionScale(cam.width));
       if (sphere && d.tracker.sigma_radius_px > 0) {
         px.radius_px = r_px;
         px.sigma_radius_px = d.tracker.sigma_radius_px;

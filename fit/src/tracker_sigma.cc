@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace aerofit {
 namespace {
@@ -11,9 +12,10 @@ namespace {
 constexpr double kNoiseCorrelation = 9.0;
 constexpr double kRimErrorPx = 0.25;
 constexpr int kSub = 4;  // points per pixel along each axis
-// Partly covered: what CoverPixel gives a variance (clamped alpha strictly
-// inside (0, 1)).
-constexpr double kMinAlpha = 0.02, kMaxAlpha = 0.98;
+// The region's growth beyond the coarse component and the coarse
+// threshold's floor (blob_detector.cc: kRegionGrowPx; min_threshold).
+constexpr int kRegionGrowPx = 2;
+constexpr double kMinThreshold = 12.0;
 
 // The fraction of s in [0, 1] for which |q - s b| <= 1 (unit circle).
 double CoveredFraction(const Eigen::Vector2d& q, const Eigen::Vector2d& b) {
@@ -29,42 +31,75 @@ double CoveredFraction(const Eigen::Vector2d& q, const Eigen::Vector2d& b) {
 }  // namespace
 
 double BlobCentroidSigma(const TrackerModel& m, double major_px, double minor_px,
-                         const Eigen::Vector2d& blur_px) {
+                         const Eigen::Vector2d& blur_px, int detection_scale) {
   if (!m.blob_model) return m.sigma_px;
   const double a = std::max(major_px, 0.5), b = std::max(minor_px, 0.5);
+  const int s = std::max(detection_scale, 1);
+  const int grow = kRegionGrowPx + s;
   // In coordinates where the ellipse is the unit circle; the streak starts
   // at -blur/2 and ends at +blur/2 about the frame's centre (0, 0).
   const Eigen::Vector2d scaled_blur(blur_px[0] / a, blur_px[1] / b);
-  const int hu = static_cast<int>(std::ceil(a + 0.5 * std::abs(blur_px[0]))) + 2;
-  const int hv = static_cast<int>(std::ceil(b + 0.5 * std::abs(blur_px[1]))) + 2;
+  const int hu = static_cast<int>(std::ceil(a + 0.5 * std::abs(blur_px[0]))) + grow + 2;
+  const int hv = static_cast<int>(std::ceil(b + 0.5 * std::abs(blur_px[1]))) + grow + 2;
+  const int nu = 2 * hu + 1, nv = 2 * hv + 1;
+  std::vector<double> alpha(nu * nv, 0.0);
+  for (int v = -hv; v <= hv; ++v) {
+    for (int u = -hu; u <= hu; ++u) {
+      double sum = 0.0;
+      for (int i = 0; i < kSub; ++i) {
+        for (int j = 0; j < kSub; ++j) {
+          const double pu = u + (i + 0.5) / kSub - 0.5, pv = v + (j + 0.5) / kSub - 0.5;
+          const Eigen::Vector2d q(pu / a + 0.5 * scaled_blur[0], pv / b + 0.5 * scaled_blur[1]);
+          sum += CoveredFraction(q, scaled_blur);
+        }
+      }
+      alpha[(v + hv) * nu + (u + hu)] = sum / (kSub * kSub);
+    }
+  }
+  // The detector's region: what differs from the background by its coarse
+  // threshold, grown by the dilations (once at the detection scale, then
+  // kRegionGrowPx at full resolution): a square window, applied by rows
+  // and then by columns.
+  const double threshold = std::max(kMinThreshold, 6.0 * m.noise / s) / m.contrast;
+  std::vector<char> seed(nu * nv), rows(nu * nv, 0), region(nu * nv, 0);
+  for (int k = 0; k < nu * nv; ++k) seed[k] = alpha[k] >= threshold;
+  for (int v = 0; v < nv; ++v) {
+    for (int u = 0; u < nu; ++u) {
+      for (int d = std::max(0, u - grow); d <= std::min(nu - 1, u + grow) && !rows[v * nu + u];
+           ++d) {
+        rows[v * nu + u] = seed[v * nu + d];
+      }
+    }
+  }
+  for (int v = 0; v < nv; ++v) {
+    for (int u = 0; u < nu; ++u) {
+      for (int d = std::max(0, v - grow); d <= std::min(nv - 1, v + grow) && !region[v * nu + u];
+           ++d) {
+        region[v * nu + u] = rows[d * nu + u];
+      }
+    }
+  }
   double A = 0, Su = 0, Sv = 0, Suu = 0, Suv = 0, Svv = 0;  // alpha moments
   double N0 = 0, Nu = 0, Nv = 0, Nuu = 0, Nvv = 0;          // noise moments
   const double var_alpha = (m.noise / m.contrast) * (m.noise / m.contrast);
   for (int v = -hv; v <= hv; ++v) {
     for (int u = -hu; u <= hu; ++u) {
-      double alpha = 0.0;
-      for (int i = 0; i < kSub; ++i) {
-        for (int j = 0; j < kSub; ++j) {
-          const double pu = u + (i + 0.5) / kSub - 0.5, pv = v + (j + 0.5) / kSub - 0.5;
-          const Eigen::Vector2d q(pu / a + 0.5 * scaled_blur[0], pv / b + 0.5 * scaled_blur[1]);
-          alpha += CoveredFraction(q, scaled_blur);
-        }
-      }
-      alpha /= kSub * kSub;
-      if (alpha <= 0.0) continue;
-      A += alpha;
-      Su += alpha * u;
-      Sv += alpha * v;
-      Suu += alpha * u * u;
-      Suv += alpha * u * v;
-      Svv += alpha * v * v;
-      if (alpha > kMinAlpha && alpha < kMaxAlpha) {
-        N0 += var_alpha;
-        Nu += var_alpha * u;
-        Nv += var_alpha * v;
-        Nuu += var_alpha * u * u;
-        Nvv += var_alpha * v * v;
-      }
+      const int k = (v + hv) * nu + (u + hu);
+      if (!region[k]) continue;
+      // Every pixel of the region carries the noise of its coverage (the
+      // colour-line estimate, CoverPixel).
+      N0 += var_alpha;
+      Nu += var_alpha * u;
+      Nv += var_alpha * v;
+      Nuu += var_alpha * u * u;
+      Nvv += var_alpha * v * v;
+      const double al = alpha[k];
+      A += al;
+      Su += al * u;
+      Sv += al * v;
+      Suu += al * u * u;
+      Suv += al * u * v;
+      Svv += al * v * v;
     }
   }
   if (!(A > 0)) return m.sigma_px;
@@ -81,6 +116,8 @@ double BlobCentroidSigma(const TrackerModel& m, double major_px, double minor_px
   return std::sqrt(kNoiseCorrelation * std::max({var_u, var_v, 0.0}) + rim * rim +
                    m.floor_px * m.floor_px + m.extra_px * m.extra_px);
 }
+
+int DetectionScale(int width) { return width >= 1800 ? 3 : (width >= 1280 ? 2 : 1); }
 
 std::string DescribeTracker(const TrackerModel& m) {
   char b[240];
