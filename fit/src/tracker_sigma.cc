@@ -16,6 +16,7 @@ constexpr int kSub = 4;  // points per pixel along each axis
 // threshold's floor (blob_detector.cc: kRegionGrowPx; min_threshold).
 constexpr int kRegionGrowPx = 2;
 constexpr double kMinThreshold = 12.0;
+constexpr double kMaxCells = 40000.0;
 
 // The fraction of s in [0, 1] for which |q - s b| <= 1 (unit circle).
 double CoveredFraction(const Eigen::Vector2d& q, const Eigen::Vector2d& b) {
@@ -33,14 +34,25 @@ double CoveredFraction(const Eigen::Vector2d& q, const Eigen::Vector2d& b) {
 double BlobCentroidSigma(const TrackerModel& m, double major_px, double minor_px,
                          const Eigen::Vector2d& blur_px, int detection_scale) {
   if (!m.blob_model) return m.sigma_px;
-  const double a = std::max(major_px, 0.5), b = std::max(minor_px, 0.5);
+  double a = std::max(major_px, 0.5), b = std::max(minor_px, 0.5);
+  Eigen::Vector2d blur = blur_px;
   const int s = std::max(detection_scale, 1);
   const int grow = kRegionGrowPx + s;
+  // A large image (near the camera, a long streak) is computed on a smaller
+  // copy of itself: the noise term tends to a constant with the size (the
+  // region's pixels and its area grow alike) and the rim term to 0, so a
+  // copy of kMaxCells pixels errs by the relative width of the grown band.
+  const double cells = (2 * (a + 0.5 * std::abs(blur[0]) + grow + 2) + 1) *
+                       (2 * (b + 0.5 * std::abs(blur[1]) + grow + 2) + 1);
+  const double shrink = cells > kMaxCells ? std::sqrt(cells / kMaxCells) : 1.0;
+  a /= shrink;
+  b /= shrink;
+  blur /= shrink;
   // In coordinates where the ellipse is the unit circle; the streak starts
   // at -blur/2 and ends at +blur/2 about the frame's centre (0, 0).
-  const Eigen::Vector2d scaled_blur(blur_px[0] / a, blur_px[1] / b);
-  const int hu = static_cast<int>(std::ceil(a + 0.5 * std::abs(blur_px[0]))) + grow + 2;
-  const int hv = static_cast<int>(std::ceil(b + 0.5 * std::abs(blur_px[1]))) + grow + 2;
+  const Eigen::Vector2d scaled_blur(blur[0] / a, blur[1] / b);
+  const int hu = static_cast<int>(std::ceil(a + 0.5 * std::abs(blur[0]))) + grow + 2;
+  const int hv = static_cast<int>(std::ceil(b + 0.5 * std::abs(blur[1]))) + grow + 2;
   const int nu = 2 * hu + 1, nv = 2 * hv + 1;
   std::vector<double> alpha(nu * nv, 0.0);
   for (int v = -hv; v <= hv; ++v) {
@@ -111,7 +123,7 @@ double BlobCentroidSigma(const TrackerModel& m, double major_px, double minor_px
   const double cuu = Suu / A - cu * cu, cvv = Svv / A - cv * cv, cuv = Suv / A - cu * cv;
   const double smaller =
       0.5 * (cuu + cvv) - std::sqrt(0.25 * (cuu - cvv) * (cuu - cvv) + cuv * cuv);
-  const double minor = 2.0 * std::sqrt(std::max(smaller, 1.0 / 12.0));
+  const double minor = 2.0 * std::sqrt(std::max(smaller, 1.0 / 12.0)) * shrink;
   const double rim = kRimErrorPx / std::max(minor, 0.5);
   return std::sqrt(kNoiseCorrelation * std::max({var_u, var_v, 0.0}) + rim * rim +
                    m.floor_px * m.floor_px + m.extra_px * m.extra_px);

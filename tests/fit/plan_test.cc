@@ -185,6 +185,18 @@ TEST(Plan, ADesignThatCannotSeeCmSaysSo) {
   EXPECT_NE(summary.find("NOT IDENTIFIABLE"), std::string::npos) << summary;
   EXPECT_NE(summary.find("surface.cm has no effect on any observation"), std::string::npos);
   EXPECT_TRUE(std::isinf(LogDetCoefficientCovariance(plan)));
+  // The fit of such a shoot says the same: noisy pixels, cm unidentifiable.
+  const Design d = DesignOf(j);
+  const FitSettings settings = SettingsOf(d);
+  Observations noisy = NoiseFreeObservations(DesignObservations(d), settings);
+  std::mt19937 rng(15004);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (PixelObservation& p : noisy.flights.at(0).pixels) {
+    p.uv += p.sigma_px * Eigen::Vector2d(gauss(rng), gauss(rng));
+  }
+  const FitResult fit = FitObservations({noisy}, settings);
+  EXPECT_FALSE(fit.identifiable) << FitSummary(fit);
+  EXPECT_EQ(fit.no_effect, plan.no_effect);
   // And the weak design is identifiable, with a large relative sigma on cm.
   const PlanResult weak = PlanDesign(DesignOf(WeakCmDesign()));
   ASSERT_TRUE(weak.identifiable);
@@ -253,6 +265,12 @@ TEST(TrackerSigma, TheDetectorsModelOnASharpDisc) {
   const double blurred = BlobCentroidSigma(m, 4, 4, Eigen::Vector2d(20, 0));
   EXPECT_GT(small, large);
   EXPECT_GT(blurred, small);
+  // A large image is computed on a smaller copy (the noise term tends to a
+  // constant): the answer barely moves across the switch, and it is quick.
+  const double below = BlobCentroidSigma(m, 90, 90, Eigen::Vector2d::Zero());
+  const double above = BlobCentroidSigma(m, 110, 110, Eigen::Vector2d::Zero());
+  EXPECT_NEAR(above, below, 0.05 * below);
+  EXPECT_GT(BlobCentroidSigma(m, 400, 80, Eigen::Vector2d(5000, 300)), 0.0);
   TrackerModel given;
   given.sigma_px = 0.7;
   EXPECT_EQ(BlobCentroidSigma(given, 4, 4, Eigen::Vector2d(3, 0)), 0.7);
