@@ -53,7 +53,7 @@ bool InvertInformation(const Eigen::MatrixXd& I, Eigen::MatrixXd* out) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(Is);
   const Eigen::VectorXd& l = eig.eigenvalues();
   if (!(l[0] > 1e-14 * l[n - 1])) return false;
-  const Eigen::MatrixXd V = eig.eigenvectors();
+  const Eigen::MatrixXd& V = eig.eigenvectors();
   *out = d.cwiseInverse().asDiagonal() * (V * l.cwiseInverse().asDiagonal() * V.transpose()) *
          d.cwiseInverse().asDiagonal();
   return true;

@@ -1,5 +1,6 @@
 #include "support/plan_plot.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "support/plot.h"
@@ -32,7 +33,11 @@ void WritePlanPlot(const std::string& path, const PlanResult& base,
     std::vector<Curve> curves;
     for (std::size_t k = 0; k < s.values.size(); ++k) {
       if (!s.errors[k].empty()) continue;
-      for (const auto& [name, rel] : RelativeSigmas(s.plans[k])) {
+      for (const auto& entry : RelativeSigmas(s.plans[k])) {
+        // (A lambda may not capture a structured binding before C++20 in
+        // clang.)
+        const std::string& name = entry.first;
+        const double rel = entry.second;
         if (!std::isfinite(rel)) continue;
         auto it = std::find_if(curves.begin(), curves.end(),
                                [&](const Curve& c) { return c.label == name; });
