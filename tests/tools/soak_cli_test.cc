@@ -598,6 +598,26 @@ std::vector<Case> MakeCases(const std::string& root) {
       cases.push_back(std::move(c));
     }
   }
+  // A design: aerofit plan with a target and a two-point sweep, now and
+  // then a plot (last, so that the cases before keep their corruptions).
+  add_json("ball_side.json", ReadBytes(SourceDir() + "/datasets/plan/ball_side.json"), 24,
+           [&](Case* c, const std::string& bytes, int k) {
+             c->subcommand = "plan";
+             c->input_name = "design.json";
+             c->input_bytes = bytes;
+             c->outputs = {"plan.json"};
+             std::string args =
+                 "plan design.json --target cd=1% --sweep fps=20,40 --out out/plan.json";
+             if (k % 4 == 3) {
+               c->outputs.push_back("plan.png");
+               args += " --plot out/plan.png";
+             }
+             c->setup = [bytes, args](const std::string& dir) {
+               fs::copy_file(SourceDir() + "/datasets/plan/ball.json", dir + "/ball.json");
+               WriteBytes(dir + "/design.json", bytes);
+               return args;
+             };
+           });
   return cases;
 }
 
