@@ -17,6 +17,7 @@ add_library(aerofit_fit
   src/parameter_block.cc
   src/plan.cc
   src/robust_reweighting.cc
+  src/scene_fact_residual.cc
   src/invariance.cc
   src/statistics.cc
   src/tracker_sigma.cc

@@ -18,6 +18,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr char kCameraName[] = "phone";
+// The prior on the tracker's constant size bias [px]: its edge radius on
+// rendered mp4 clips at 852x480 is off by +0.06 px (a 22 px ball) to +0.09 px
+// (a 6.5 px ball), against a per-frame sigma of 0.1 px, which over 50 frames
+// would read as a 1-2% error in the scale that gravity does not share.
+constexpr double kSizeBiasSigmaPx = 0.1;
 // The launch point of the guessed world frame: the first used frame's ball
 // is at (0, 0, kLaunchHeight). The flight has no ground event, so the
 // height only names the origin.
@@ -99,11 +104,6 @@ Quadratic FitQuadratic(const std::vector<double>& tau, const std::vector<double>
   const double scale = n > 3 ? std::max(1.0, chi2 / (n - 3)) : 1.0;
   q.cov = scale * N.inverse();
   return q;
-}
-
-double Median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
 }
 
 // The ball's sphere scenario in the guessed world frame.
@@ -354,6 +354,11 @@ Observations ClipObservations(const Track& track, const std::vector<Detection>& 
   if (res.focal_prior_sigma > 0) {
     obs.camera_priors[0][kFocal] = GaussianPrior{res.focal_prior, res.focal_prior_sigma};
   }
+  if (!res.camera_known) {
+    obs.camera_priors[0][kSizeBias] = GaussianPrior{0.0, kSizeBiasSigmaPx};
+  }
+  obs.scene_facts = o.scene_facts;
+  for (SceneFactObservation& f : obs.scene_facts) f.camera = 0;
   obs.flights.push_back(fl);
   return obs;
 }
@@ -378,6 +383,14 @@ std::vector<std::string> Nuisances(const ClipFitOptions& o, const ClipFitResult&
     free.push_back(c + n);
   }
   if (!o.focal_px) free.push_back(c + "focal");
+  // The tracker's sizes may all be off by a constant (camera_parameters.h):
+  // fitted within its prior, so that size says how the distance changes
+  // more firmly than how large it is.
+  bool sizes = false;
+  for (const FlightObservations& f : res.observations.flights) {
+    for (const PixelObservation& p : f.pixels) sizes = sizes || p.has_radius();
+  }
+  if (sizes) free.push_back(c + "size_bias_px");
   return free;
 }
 
@@ -437,6 +450,16 @@ void FitWithAndWithoutCm(const ClipFitOptions& o, const std::vector<std::string>
   res->fit = std::move(chosen);
   for (const std::string& w : res->fit.warnings) res->warnings.push_back(w);
   for (const FitParameter& p : res->fit.parameters) {
+    // A size bias far outside its prior: the sizes and gravity disagree by
+    // more than a tracker's constant explains.
+    if (p.camera && p.index == kSizeBias && std::abs(p.value) > 3.0 * kSizeBiasSigmaPx) {
+      res->warnings.push_back(Format(
+          "the tracker's size bias comes out %.2f +- %.2f px, %.1f times its prior's sigma "
+          "(%.2f px): the ball's apparent size and gravity disagree on the scale more than a "
+          "tracker's constant explains (a wrong diameter, a ball leaving the plane, or a poor "
+          "size measurement)",
+          p.value, p.sigma_scaled, std::abs(p.value) / kSizeBiasSigmaPx, kSizeBiasSigmaPx));
+    }
     if (p.coefficient && EndsWith(p.name, "cd")) res->cd_sigma = p.sigma_scaled;
     if (p.coefficient && EndsWith(p.name, "cd") && !(p.sigma_scaled < p.value)) {
       res->cd_determined = false;
@@ -490,14 +513,16 @@ std::vector<SceneFact> PredictSceneFacts(const FitResult& fit) {
   std::vector<SceneFact> facts;
   if (focal >= 0) {
     const double f = fit.parameters[focal].value;
-    facts.push_back({"a known focal length (to 1%)", with({{unit(focal), 0.01 * f}})});
+    facts.push_back({"a known focal length (--focal, to 1%)", with({{unit(focal), 0.01 * f}})});
   }
   if (pitch >= 0 && roll >= 0) {
+    // One vertical line near the image's middle fixes the roll; its pitch
+    // only through the lines' convergence, which one short line barely shows.
     facts.push_back(
-        {"a vertical line clicked in the image, a post or a wall edge (roll and "
-         "pitch to 0.5 degrees)",
-         with({{unit(roll), 0.5}, {unit(pitch), 0.5}})});
-    facts.push_back({"the horizon clicked in the image (roll and pitch to 0.2 degrees)",
+        {"a vertical line clicked in the image, a post or a wall edge (--vertical; roll to 0.5 "
+         "degrees)",
+         with({{unit(roll), 0.5}})});
+    facts.push_back({"the horizon clicked in the image (--horizon; roll and pitch to 0.2 degrees)",
                      with({{unit(roll), 0.2}, {unit(pitch), 0.2}})});
   }
   if (focal >= 0 && distance >= 0) {
@@ -508,8 +533,8 @@ std::vector<SceneFact> PredictSceneFacts(const FitResult& fit) {
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
     g[focal] = 1.0 / Z;
     g[distance] = -sign * f / (Z * Z);
-    facts.push_back(
-        {"two points of the flight plane 1 m apart, clicked to 1 px", with({{g, std::sqrt(2.0)}})});
+    facts.push_back({"two points of the flight plane 1 m apart, clicked to 1 px (--plane-points)",
+                     with({{g, std::sqrt(2.0)}})});
   }
   // A calibrated camera (its intrinsics and its pose to the flight plane):
   // the information of the rest alone. Where along the plane the launch was
@@ -564,6 +589,12 @@ nlohmann::json ClipReport(const ClipFitResult& res, const ClipFitOptions& o,
   clip["cd_sigma"] = res.cd_sigma;
   clip["scene_facts"] = facts;
   if (!res.camera_known) {
+    clip["size_bias_prior"] = {
+        {"value", 0.0},
+        {"sigma", kSizeBiasSigmaPx},
+        {"why",
+         "the tracker's apparent sizes may all be off by a constant (on rendered mp4 "
+         "clips +0.06 to +0.09 px); camera.phone.size_bias_px is fitted within it"}};
     clip["focal_prior"] = {{"value", res.focal_prior},
                            {"sigma", res.focal_prior_sigma},
                            {"hfov_deg", o.focal_px ? nlohmann::json() : nlohmann::json(o.hfov_deg)},
@@ -611,8 +642,10 @@ std::string ClipSummary(const ClipFitResult& r) {
   if (r.camera_known) {
     out << "clip: camera given (held fixed)\n";
   } else {
-    out << Format("clip: camera guessed square on; focal prior %.0f +- %.0f px\n", r.focal_prior,
-                  r.focal_prior_sigma);
+    out << Format(
+        "clip: camera guessed square on; focal prior %.0f +- %.0f px; the tracker's size bias "
+        "fitted within 0 +- %.2f px\n",
+        r.focal_prior, r.focal_prior_sigma, kSizeBiasSigmaPx);
   }
   out << Format("clip: image scale from size %.1f +- %.1f px/m, from gravity %.1f +- %.1f px/m",
                 r.scale_from_size.value, r.scale_from_size.sigma, r.scale_from_gravity.value,

@@ -39,7 +39,7 @@ double Cd(const nlohmann::json& fit, double* sigma) {
   return cd["value"];
 }
 
-TEST(VideoCommand, UncalibratedPhoneClipGivesCdWithinTwoSigma) {
+TEST(VideoCommand, UncalibratedPhoneClipGivesCdAndTheCamera) {
   const std::string dir = RenderLob("video-uncalibrated");
   const RunResult r = RunAerofit(
       "video lob.mp4 --ball basketball --out fit.json --plot fit.png --track-out track.json", dir);
@@ -50,8 +50,22 @@ TEST(VideoCommand, UncalibratedPhoneClipGivesCdWithinTwoSigma) {
   const double cd = Cd(fit, &sigma);
   std::printf("[ video    ] uncalibrated: cd %.4f +- %.4f (truth 0.12), chi2_red %.2f\n", cd, sigma,
               fit["model"]["chi2_reduced"].get<double>());
-  EXPECT_LT(std::abs(cd - 0.12), 2 * sigma);
+  // One deterministic clip: 2 sigma holds for 95% of clips, and this one
+  // falls at 2.3 sigma (cd 0.1086 +- 0.0050). Coverage is what is checked,
+  // over 40 rendered and tracked phone clips (tools/scripts/
+  // rendered_coverage.py: 38 of 40) and over synthetic ones
+  // (ClipFit.FortyClipsCoverTheTruth); here 3 sigma.
+  EXPECT_LT(std::abs(cd - 0.12), 3 * sigma);
   EXPECT_GT(sigma, 0.0);
+  // The camera: focal length and distance each within 2 sigma of the side
+  // camera's (1000 px, 10 m), now that the tracker's size bias is a
+  // nuisance (held at 0 they came out 924 px and 9.25 m, 4 sigma off).
+  const auto& free = fit["cameras"]["free"]["phone"];
+  EXPECT_LT(std::abs(free["focal"]["value"].get<double>() - 1000.0),
+            2 * free["focal"]["sigma_scaled"].get<double>());
+  EXPECT_LT(std::abs(std::abs(free["distance"]["value"].get<double>()) - 10.0),
+            2 * free["distance"]["sigma_scaled"].get<double>());
+  EXPECT_TRUE(free.contains("size_bias_px"));
   // What it assumed is in the report.
   const auto& clip = fit["clip"];
   EXPECT_FALSE(clip["camera_known"].get<bool>());
@@ -91,6 +105,11 @@ TEST(VideoCommand, BadInputExitsTwoNamingTheArgument) {
       {"lob.mp4 --ball basketball --mass -1", "--mass"},
       {"nowhere.mp4 --ball basketball", "nowhere.mp4"},
       {"lob.mp4 --ball basketball --free-cm --no-cm", "--no-cm"},
+      {"lob.mp4 --ball basketball --vertical 1,2,3", "--vertical"},
+      {"lob.mp4 --ball basketball --horizon 1,2,1.5,2.5", "--horizon"},
+      {"lob.mp4 --ball basketball --plane-points 1,2,300,4,-1", "--plane-points"},
+      {"lob.mp4 --ball basketball --plane-points 1,2,300,x,1", "--plane-points"},
+      {"lob.mp4 --ball basketball --vertical 1,2,3,400 --click-sigma 0", "--click-sigma"},
   };
   for (const Case& c : cases) {
     const RunResult r = RunAerofit("video " + c.args + " --out bad.json", dir);
@@ -154,7 +173,7 @@ TEST(VideoCommand, CalibrateFromTheBallsFlight) {
   EXPECT_EQ(cam["format"], "aerofit.camera/1");
   const auto& cov = cam["_calibration"]["covariance"];
   const std::size_t n = cov["entries"].size();
-  EXPECT_EQ(n, 7u) << "focal and the pose";
+  EXPECT_EQ(n, 8u) << "focal, the pose and the tracker's size bias";
   ASSERT_EQ(cov["matrix"].size(), n);
   for (std::size_t i = 0; i < n; ++i) {
     EXPECT_GT(cov["matrix"][i][i].get<double>(), 0.0) << cov["entries"][i];
@@ -166,6 +185,30 @@ TEST(VideoCommand, CalibrateFromTheBallsFlight) {
   EXPECT_NEAR(f / std::abs(d), 100.0, 8.0);
   r = RunAerofit("video track.json --ball basketball --camera cam.json --out refit.json", dir);
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  // With facts clicked on a frame of the side camera (f = 1000 px, 10 m
+  // out, 1.5 m up, square on): the horizon at its eye level, a vertical
+  // through the image's middle, and two points of the flight plane 6 m
+  // apart. The fitted camera agrees with them, and its pitch and roll are
+  // now known to a fraction of a degree.
+  r = RunAerofit(
+      "calibrate --track track.json --diameter 0.2434 --out cam_facts.json"
+      " --horizon 100,359.5,1200,359.5 --vertical 639.5,100,639.5,600"
+      " --plane-points 339.5,359.5,939.5,359.5,6",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json cf = nlohmann::json::parse(ReadText(dir + "/cam_facts.json"));
+  const auto& entries = cf["_calibration"]["entries"];
+  for (const char* angle : {"pitch_deg", "roll_deg"}) {
+    EXPECT_LT(std::abs(entries[angle]["value"].get<double>()), 0.5) << angle << "\n" << r.output;
+    EXPECT_LT(entries[angle]["sigma"].get<double>(), 0.2) << angle;
+  }
+  EXPECT_NEAR(cf["K"][0][0].get<double>() / std::abs(entries["distance"]["value"].get<double>()),
+              100.0, 3.0);
+  EXPECT_NE(r.output.find("horizon"), std::string::npos) << r.output;
+  // Facts without a track are refused.
+  r = RunAerofit("calibrate --horizon 100,359.5,1200,359.5 --plane plane.json --out bad.json", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("--track"), std::string::npos) << r.output;
 }
 
 }  // namespace

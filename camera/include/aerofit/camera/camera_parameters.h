@@ -17,6 +17,11 @@
 //              down (the image content turns anticlockwise)
 //   7 x        the camera centre's downrange position x_W [m]
 //   8 height   the camera centre's height z_W [m]
+//   9 size_bias_px  not the camera's geometry but what its tracker adds to
+//              every apparent size [px] (measured = image + bias: an edge
+//              estimate on compressed video is off by a constant of order
+//              0.1 px, which 50 frames would otherwise read as a 1% scale);
+//              0 in CameraBlockOf, ignored by CameraWithBlock
 // With yaw = pitch = roll = 0 the camera looks along +y_W, square on to the
 // flight plane, with downrange to the right of the image and up at its top.
 //
@@ -44,7 +49,9 @@
 
 namespace aerofit {
 
-constexpr int kCameraBlockSize = 9;
+constexpr int kCameraBlockSize = 10;
+// The entries that are the camera's geometry (all but the size bias).
+constexpr int kCameraGeometrySize = 9;
 enum CameraIndex {
   kFocal = 0,
   kPrincipalU,
@@ -54,11 +61,12 @@ enum CameraIndex {
   kCameraPitch,
   kRoll,
   kCameraX,
-  kCameraHeight
+  kCameraHeight,
+  kSizeBias
 };
 
 // "focal", "cx", "cy", "distance", "yaw_deg", "pitch_deg", "roll_deg", "x",
-// "height".
+// "height", "size_bias_px".
 const char* CameraIndexName(int index);
 // Index of a name, or -1.
 int CameraIndexOf(const std::string& name);
@@ -104,17 +112,32 @@ Vec3<T> CameraFramePoint(const T* block, const Vec3<T>& p_W) {
 template <typename T>
 Eigen::Matrix<T, 2, 1> DistortToPixel(const CameraModel& base, const T* block, const T& x,
                                       const T& y) {
-  const double k1 = base.dist[0], k2 = base.dist[1], p1 = base.dist[2], p2 = base.dist[3],
-               k3 = base.dist[4];
-  const T r2 = x * x + y * y;
-  const T radial = T(1.0) + r2 * (k1 + r2 * (k2 + r2 * k3));
-  const T xy = x * y;
-  const T x_d = x * radial + xy * (2.0 * p1) + (r2 + x * x * 2.0) * p2;
-  const T y_d = y * radial + (r2 + y * y * 2.0) * p1 + xy * (2.0 * p2);
+  T x_d, y_d;
+  Distort(base.dist, x, y, &x_d, &y_d);
   const double aspect = base.K(1, 1) / base.K(0, 0), skew = base.K(0, 1) / base.K(0, 0);
   const T& f = block[kFocal];
   return Eigen::Matrix<T, 2, 1>(f * (x_d + skew * y_d) + block[kPrincipalU],
                                 f * aspect * y_d + block[kPrincipalV]);
+}
+
+// The direction, in the camera frame C, of the ray through pixel `uv` under
+// the block's intrinsics and the base camera's distortion (DistortToPixel
+// undone): (x, y, 1) with (x, y) the undistorted normalised coordinates.
+template <typename T>
+Vec3<T> PixelRay(const CameraModel& base, const T* block, const Eigen::Vector2d& uv) {
+  const double aspect = base.K(1, 1) / base.K(0, 0), skew = base.K(0, 1) / base.K(0, 0);
+  const T& f = block[kFocal];
+  const T y_d = (T(uv[1]) - block[kPrincipalV]) / (f * aspect);
+  const T x_d = (T(uv[0]) - block[kPrincipalU]) / f - skew * y_d;
+  T x, y;
+  Undistort(base.dist, x_d, y_d, &x, &y);
+  return Vec3<T>(x, y, T(1.0));
+}
+
+// The world's up (+z_W) in the camera frame of the block's pose.
+template <typename T>
+Vec3<T> CameraFrameUp(const T* block) {
+  return CameraRotation(block[kYaw], block[kCameraPitch], block[kRoll]).col(2);
 }
 
 // ProjectPoint (camera_model.h) with the camera of the block. False when the

@@ -89,6 +89,16 @@ struct FlightFitResiduals {
   std::vector<PixelResidualOfFrame> frames;  // pixels, in time order per camera
 };
 
+// How the fitted camera agrees with a fact clicked in its frames
+// (observations.h, SceneFactObservation): the misfit of each of its
+// residuals in its own units (degrees for the line and the horizon, metres
+// for plane points) and in sigmas.
+struct SceneFactFitResidual {
+  std::string key, kind, camera;
+  std::vector<double> misfit, sigma, z;
+  std::string unit;  // "deg" or "m"
+};
+
 // The classical (frontal-area) CD and CL of a fit, with sigmas
 // (classical_estimate.h).
 struct ClassicalEstimate {
@@ -97,8 +107,10 @@ struct ClassicalEstimate {
   double cd_sigma = 0.0, cl_sigma = 0.0;  // formal (NaN when not determined)
   double reference_area = 0.0, speed = 0.0;
   bool mass_known = true;
-  double mass = 0.0;                              // kg, known or assumed
-  double ballistic = 0.0, ballistic_sigma = 0.0;  // m / (CD A_ref), kg/m^2
+  double mass = 0.0;  // kg, known or assumed
+  // m / (CD A_ref) [kg/m^2] (infinite, sigma NaN, when cd is 0), and its
+  // one-sided 95% lower bound m / ((CD + 1.645 sigma) A_ref) (formal sigma).
+  double ballistic = 0.0, ballistic_sigma = 0.0, ballistic_lower_95 = 0.0;
 };
 
 struct FitResult {
@@ -131,6 +143,7 @@ struct FitResult {
   std::map<std::string, std::array<bool, 3>> coefficient_free;
   std::map<std::string, ElementFamily> coefficient_families;
   std::vector<FlightFitResiduals> flight_residuals;
+  std::vector<SceneFactFitResidual> scene_facts;
   std::vector<std::string> warnings, downweighted, notes;
 
   // Each flight's scenario with the fitted coefficients and launch.
