@@ -28,8 +28,21 @@ function(aerofit_test_program name folder)
   if(DEFINED AEROFIT_TEST_COST_${name})
     set(cost ${AEROFIT_TEST_COST_${name}})
   endif()
+  # The headers every test file of the program parses (GoogleTest, Eigen,
+  # nlohmann-json, and Ceres or OpenCV where the program uses them), once
+  # per program instead of once per file: about 3 s of each file's compile,
+  # and the suite is compiled twice in CI (Release and the sanitizers).
+  set(pch <gtest/gtest.h> <Eigen/Dense> <nlohmann/json.hpp> <string> <vector>)
+  if(DEFINED AEROFIT_TEST_PCH_${name})
+    list(APPEND pch ${AEROFIT_TEST_PCH_${name}})
+  endif()
+  target_precompile_headers(${name} PRIVATE ${pch})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST ${cost})
 endfunction()
+set(AEROFIT_TEST_PCH_core_tests <ceres/jet.h>)
+set(AEROFIT_TEST_PCH_camera_tests <ceres/jet.h>)
+set(AEROFIT_TEST_PCH_fit_tests <ceres/ceres.h>)
+set(AEROFIT_TEST_PCH_vision_tests <opencv2/core.hpp>)
 set(AEROFIT_TEST_COST_tools_tests 30)
 set(AEROFIT_TEST_COST_vision_tests 20)
 set(AEROFIT_TEST_COST_fit_tests 10)
