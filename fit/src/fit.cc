@@ -328,13 +328,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
 
   // 5. Covariance.
   const auto covariance_start = Clock::now();
-  // The blocks shared by flights (coefficients, cameras): with many
-  // flights, their covariance with every block is computed.
-  std::set<const double*> coefficient_blocks;
-  for (const ParameterBlock& b : problem.blocks()) {
-    if (b.kind != BlockKind::kLaunch) coefficient_blocks.insert(b.data());
-  }
-  CovarianceReport cov = ComputeCovariance(problem.problem(), blocks, coefficient_blocks,
+  CovarianceReport cov = ComputeCovariance(problem.problem(), blocks, problem.SharedBlocks(),
                                            out.free_parameters, out.identifiable);
   for (const std::string& w : cov.warnings) out.warnings.push_back(w);
   out.covariance = std::move(cov.covariance);

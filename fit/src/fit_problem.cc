@@ -326,6 +326,14 @@ void FitProblem::SetBoundsAndMasks() {
   }
 }
 
+std::set<const double*> FitProblem::SharedBlocks() const {
+  std::set<const double*> shared;
+  for (const ParameterBlock& b : blocks_) {
+    if (b.kind != BlockKind::kLaunch) shared.insert(b.data());
+  }
+  return shared;
+}
+
 int FitProblem::camera_block(int file, int camera) const {
   const auto it = camera_blocks_.find({file, camera});
   return it == camera_blocks_.end() ? -1 : it->second;

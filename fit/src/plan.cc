@@ -230,11 +230,7 @@ PlanResult PlanObservations(const std::vector<Observations>& observations,
   out.unidentifiable = id.unidentifiable;
   out.no_effect = id.no_effect;
   for (const std::string& w : id.warnings) out.warnings.push_back(w);
-  std::set<const double*> coefficient_blocks;
-  for (const ParameterBlock& b : problem.blocks()) {
-    if (b.kind != BlockKind::kLaunch) coefficient_blocks.insert(b.data());
-  }
-  CovarianceReport cov = ComputeCovariance(problem.problem(), blocks, coefficient_blocks,
+  CovarianceReport cov = ComputeCovariance(problem.problem(), blocks, problem.SharedBlocks(),
                                            out.free_parameters, out.identifiable);
   for (const std::string& w : cov.warnings) out.warnings.push_back(w);
   out.covariance = std::move(cov.covariance);

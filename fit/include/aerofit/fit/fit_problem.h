@@ -96,6 +96,9 @@ class FitProblem {
   // The camera of a camera block with its current values.
   CameraModel FittedCamera(int block) const;
   const std::vector<ResidualBlock>& residual_blocks() const { return residual_blocks_; }
+  // The blocks shared by flights (coefficients, cameras: every block but the
+  // launches), whose covariance with every block a large problem computes.
+  std::set<const double*> SharedBlocks() const;
   // The observation files, in the order of ParameterBlock::file.
   const std::vector<const Observations*>& files() const { return files_; }
   std::vector<ResidualBlock>& residual_blocks() { return residual_blocks_; }
