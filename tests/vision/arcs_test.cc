@@ -27,6 +27,18 @@ using aerofit::testing::TempDir;
 
 constexpr double kFps = 30.0;
 
+// A detected frame k at pixel uv with that sigma and radius.
+TrackFrame Detected(int k, const Eigen::Vector2d& uv, double sigma_px, double radius_px) {
+  TrackFrame f;
+  f.frame = k;
+  f.t = k / kFps;
+  f.status = TrackStatus::kDetected;
+  f.uv = uv;
+  f.sigma_px = sigma_px;
+  f.radius_px = radius_px;
+  return f;
+}
+
 // A ball thrown from (100, 400) px, gravity 900 px/s^2 downwards in the
 // image, bouncing (vertical velocity reversed times 0.7) off the floor v =
 // 420 when `bounce`; noise sigma px per axis.
@@ -48,14 +60,8 @@ Track Synthetic(int frames, bool bounce, double sigma, unsigned seed = 3) {
       if (bounce && p.y() > 420 && v.y() > 0) v.y() = -0.7 * v.y();
       time += dt_fine;
     }
-    TrackFrame f;
-    f.frame = k;
-    f.t = k / kFps;
-    f.status = TrackStatus::kDetected;
-    f.uv = p + Eigen::Vector2d(noise(rng), noise(rng));
-    f.sigma_px = std::max(sigma, 0.05);
-    f.radius_px = 11;
-    t.frames.push_back(f);
+    t.frames.push_back(
+        Detected(k, p + Eigen::Vector2d(noise(rng), noise(rng)), std::max(sigma, 0.05), 11));
   }
   return t;
 }
@@ -114,14 +120,8 @@ Track FromTheHand(int hand, int frames, double sigma, unsigned seed) {
       p += v * dt_fine;
       time += dt_fine;
     }
-    TrackFrame f;
-    f.frame = k;
-    f.t = k / kFps;
-    f.status = TrackStatus::kDetected;
-    f.uv = p + Eigen::Vector2d(noise(rng), noise(rng));
-    f.sigma_px = std::max(sigma, 0.05);
-    f.radius_px = 11;
-    t.frames.push_back(f);
+    t.frames.push_back(
+        Detected(k, p + Eigen::Vector2d(noise(rng), noise(rng)), std::max(sigma, 0.05), 11));
   }
   return t;
 }
@@ -164,14 +164,7 @@ TEST(ArcsTest, StrongDragIsNotTakenForAHand) {
         p += v * dt_fine;
         time += dt_fine;
       }
-      TrackFrame fr;
-      fr.frame = f;
-      fr.t = f / kFps;
-      fr.status = TrackStatus::kDetected;
-      fr.uv = p + Eigen::Vector2d(noise(rng), noise(rng));
-      fr.sigma_px = 0.2;
-      fr.radius_px = 4;
-      t.frames.push_back(fr);
+      t.frames.push_back(Detected(f, p + Eigen::Vector2d(noise(rng), noise(rng)), 0.2, 4));
     }
     SplitArcs(&t);
     const TrackArc* free = LongestFreeArc(t);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "aerofit/core/error.h"
+#include "support/sweep.h"
 
 namespace aerofit::cli {
 
@@ -28,15 +29,7 @@ std::vector<double> Numbers(const std::string& option, const std::string& text, 
                             const char* shape) {
   std::vector<double> v;
   std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(x)) {
-      throw InputError(option + " " + text + ": expected " + shape + " (numbers)");
-    }
-    v.push_back(x);
-  }
+  for (std::string item; std::getline(in, item, ',');) v.push_back(ParseNumber(item, option, text));
   if (v.size() != count) throw InputError(option + " " + text + ": expected " + shape);
   return v;
 }

@@ -7,8 +7,6 @@
 #include "aerofit/core/error.h"
 
 namespace aerofit::cli {
-namespace {
-
 double ParseNumber(const std::string& s, const std::string& option, const std::string& item) {
   const char* begin = s.c_str();
   char* end = nullptr;
@@ -18,8 +16,6 @@ double ParseNumber(const std::string& s, const std::string& option, const std::s
   }
   return x;
 }
-
-}  // namespace
 
 std::vector<double> ParseSweep(const std::string& text, const std::string& option,
                                std::size_t max_values) {

@@ -14,6 +14,10 @@ namespace aerofit::cli {
 std::vector<double> ParseSweep(const std::string& text, const std::string& option,
                                std::size_t max_values = 100000);
 
+// One finite number, all of `s`; else an InputError naming `option` and the
+// `item` it came from.
+double ParseNumber(const std::string& s, const std::string& option, const std::string& item);
+
 }  // namespace aerofit::cli
 
 #endif  // AEROFIT_TOOLS_SUPPORT_SWEEP_H_
