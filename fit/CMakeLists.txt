@@ -19,6 +19,7 @@ add_library(aerofit_fit
   src/free_parameters.cc
   src/identifiability.cc
   src/parameter_block.cc
+  src/nuisance_polish.cc
   src/per_flight.cc
   src/law_candidates.cc
   src/law_comparison.cc

@@ -31,6 +31,7 @@ struct CompareOptions {
   bool per_object = false;
   int max_iterations = 200;
   int threads = 0;
+  bool polish = false;
 };
 
 // One panel per coefficient and group: every candidate's fitted curve with
@@ -122,6 +123,7 @@ int RunCompare(const CompareOptions& o) {
   s.sharing = o.per_object ? CoefficientSharing::kObject : CoefficientSharing::kFamily;
   s.max_iterations = o.max_iterations;
   s.threads = ThreadsOption(o.threads);
+  s.polish_nuisances = o.polish;
   if (o.per_flight_points && o.plot.empty()) {
     throw InputError("--per-flight-points: only with --plot (they are drawn, not reported)");
   }
@@ -169,6 +171,10 @@ const bool registered = RegisterCommand(
        sub->add_flag("--per-object", o->per_object, "One coefficient block per object");
        sub->add_option("--max-iterations", o->max_iterations, "Solver iterations (default 200)");
        sub->add_option("--threads", o->threads, "Threads (0: every core)");
+       sub->add_flag("--polish", o->polish,
+                     "Polish every fit's launch nuisances (fit --polish): each flight refitted "
+                     "alone from several starts, so that the laws are compared at the best "
+                     "nuisances each allows");
        return [o] { return RunCompare(*o); };
      }});
 

@@ -35,6 +35,7 @@ struct FitOptions {
   bool per_flight = false;
   std::string csv;
   int threads = 0;
+  bool polish = false;
 };
 
 // --per-flight: every flight alone; the table to --out (JSON) and --csv.
@@ -76,6 +77,7 @@ int RunFit(const FitOptions& o) {
   s.bootstrap = o.bootstrap;
   s.bootstrap_seed = o.bootstrap_seed;
   s.threads = ThreadsOption(o.threads);
+  s.polish_nuisances = o.polish;
   if (o.per_flight) return RunPerFlight(o, obs, s);
   if (!o.csv.empty()) throw InputError("--csv: only with --per-flight (the per-flight table)");
   const FitResult r = FitObservations(obs, s);
@@ -134,6 +136,11 @@ const bool registered = RegisterCommand(
        sub->add_option("--csv", o->csv, "With --per-flight: the table as CSV");
        sub->add_option("--threads", o->threads,
                        "Threads for independent fits (--per-flight, --bootstrap); 0: every core");
+       sub->add_flag("--polish", o->polish,
+                     "After the pooled solve, refit each flight's launch nuisances alone at the "
+                     "shared values from several starts (where the solve left them, the given "
+                     "launch, the measured spin), keep the best, and solve again until a round "
+                     "gains nothing");
        sub->add_option("--bootstrap-seed", o->bootstrap_seed,
                        "Seed of the bootstrap's draws (default 1: a run is reproducible)");
        return [o] { return RunFit(*o); };

@@ -18,6 +18,7 @@
 #include "aerofit/fit/fit_report.h"
 #include "aerofit/fit/identifiability.h"
 #include "aerofit/fit/launch_parameters.h"
+#include "aerofit/fit/nuisance_polish.h"
 #include "aerofit/fit/robust_reweighting.h"
 #include "aerofit/fit/sandwich_covariance.h"
 #include "aerofit/fit/spin_prior_residual.h"
@@ -384,6 +385,23 @@ FitResult FitObservations(const std::vector<Observations>& observations,
     if (ReweightObservations(&problem, settings.robust_loss, settings.robust_scale) <
         kRobustWeightTolerance) {
       break;
+    }
+  }
+  // 2b. The nuisance polish, if asked: each flight's nuisances refitted
+  // alone from several starts, then the pooled solve again.
+  if (settings.polish_nuisances && solver.summary().IsSolutionUsable()) {
+    for (int round = 0; round < kMaxPolishRounds; ++round) {
+      PolishRound r = PolishNuisances(&problem, settings, settings.threads);
+      const bool gained = r.chi2_before - r.chi2_polished >= kPolishChi2Tolerance;
+      if (r.moved > 0) {
+        // Nuisances moved: the coefficients follow them (also after a
+        // small gain, so that the solution is a stationary point again).
+        solver.Solve();
+        if (!solver.summary().IsSolutionUsable()) break;
+        r.chi2_solved = 2.0 * problem.Cost();
+      }
+      out.polish.push_back(r);
+      if (!gained) break;
     }
   }
   out.iterations = solver.iterations();

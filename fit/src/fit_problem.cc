@@ -445,6 +445,11 @@ ParameterBlock* FitProblem::coefficients(const std::string& key) {
   return it == coefficient_index_.end() ? nullptr : &blocks_[it->second];
 }
 
+const ParameterBlock* FitProblem::coefficients(const std::string& key) const {
+  auto it = coefficient_index_.find(key);
+  return it == coefficient_index_.end() ? nullptr : &blocks_[it->second];
+}
+
 void FitProblem::ApplyFreeMask(ParameterBlock& b) {
   double* d = b.data();
   if (!problem_->HasParameterBlock(d)) return;

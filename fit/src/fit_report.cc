@@ -10,6 +10,7 @@
 #include "aerofit/fit/fit_problem.h"
 #include "aerofit/fit/free_parameters.h"
 #include "aerofit/fit/launch_parameters.h"
+#include "aerofit/fit/nuisance_polish.h"
 
 namespace aerofit {
 namespace {
@@ -201,6 +202,26 @@ nlohmann::json StaticCurvesJson(const FitResult& r) {
   return curves;
 }
 
+// The nuisance polish's rounds (nuisance_polish.h).
+nlohmann::json PolishJson(const FitResult& r) {
+  nlohmann::json rounds = nlohmann::json::array();
+  for (const PolishRound& p : r.polish) {
+    nlohmann::json from = nlohmann::json::object();
+    for (int s = 0; s < kPolishStartCount; ++s) {
+      from[PolishStartName(static_cast<PolishStart>(s))] = p.moved_from[s];
+    }
+    rounds.push_back({{"chi2_before", p.chi2_before},
+                      {"chi2_polished", p.chi2_polished},
+                      {"chi2_solved", p.chi2_solved},
+                      {"flights", p.flights},
+                      {"moved", p.moved},
+                      {"moved_from", from},
+                      {"failed", p.failed},
+                      {"simulations", p.simulations}});
+  }
+  return {{"rounds", rounds}};
+}
+
 }  // namespace
 
 nlohmann::json FitReportJson(const FitResult& r, const FitSettings& settings) {
@@ -238,6 +259,7 @@ nlohmann::json FitReportJson(const FitResult& r, const FitSettings& settings) {
                  {{"replicates", r.bootstrap_replicates},
                   {"failed", r.bootstrap_failed},
                   {"seed", settings.bootstrap_seed}}}};
+  if (settings.polish_nuisances) j["polish"] = PolishJson(r);
   j["covariance"] = CovarianceJson(r);
   if (!r.identifiable) j["unidentifiable"] = r.unidentifiable;
   nlohmann::json nuisance = nlohmann::json::object();
@@ -278,6 +300,26 @@ std::string FitSummary(const FitResult& r) {
   s << "fit: " << (r.converged ? "converged" : "DID NOT CONVERGE") << " in " << r.iterations
     << " iterations, " << r.simulations << " simulations, " << Fmt(r.seconds, 3)
     << " s; magnus law " << MagnusLawName(r.magnus_law) << "\n";
+  if (!r.polish.empty()) {
+    int moved = 0;
+    for (const PolishRound& p : r.polish) moved += p.moved;
+    const PolishRound &first = r.polish.front(), &last = r.polish.back();
+    s << "fit: nuisance polish, " << r.polish.size() << " round(s): chi2 " << Fmt(first.chi2_before)
+      << " -> " << Fmt(last.chi2_solved) << ", " << moved << " flight nuisance set(s) replaced";
+    int from[kPolishStartCount] = {};
+    for (const PolishRound& p : r.polish) {
+      for (int k = 0; k < kPolishStartCount; ++k) from[k] += p.moved_from[k];
+    }
+    if (moved > 0) {
+      s << " (";
+      for (int k = 0; k < kPolishStartCount; ++k) {
+        s << (k ? ", " : "") << from[k] << " from the "
+          << PolishStartName(static_cast<PolishStart>(k)) << " start";
+      }
+      s << ")";
+    }
+    s << "\n";
+  }
   const bool scaled = r.sigma_scale > 1.0;
   const bool sandwich = r.sandwich_computed;
   const bool bootstrap = r.bootstrap_replicates > 0;

@@ -60,11 +60,37 @@ struct FitSettings {
   // drawn from a generator seeded with bootstrap_seed.
   int bootstrap = 0;
   unsigned bootstrap_seed = 1;
+  // --polish: after the pooled solve, each flight's launch nuisances
+  // refitted alone at the shared values from several starts, and the pooled
+  // solve again, until a round gains nothing (nuisance_polish.h).
+  bool polish_nuisances = false;
   // Threads for independent fits (the bootstrap's refits, `--per-flight`),
   // and for the residual evaluations of a large pooled fit (more than
   // kLargeProblem free parameters; each flight's simulation is independent);
   // 0: the machine's cores.
   int threads = 0;
+};
+
+// The nuisance polish (nuisance_polish.h): the starts a flight's nuisances
+// are refitted from, and what one round did.
+// kTurnedSpin: the measured spin's axis turned by 90 or 180 degrees (five
+// starts).
+enum class PolishStart { kPooled, kGiven, kMeasuredSpin, kTurnedSpin };
+constexpr int kPolishStartCount = 4;
+
+struct PolishRound {
+  // 2 x the pooled cost (chi-square with any robust weights applied):
+  // before the round, after the flights' nuisances were replaced, and after
+  // the pooled solve that followed (equal to `polished` when none ran).
+  double chi2_before = 0.0, chi2_polished = 0.0, chi2_solved = 0.0;
+  int flights = 0;  // flights with free nuisances
+  int moved = 0;    // flights whose nuisances were replaced
+  // Of the moved flights, how many from each start (by PolishStart).
+  int moved_from[kPolishStartCount] = {};
+  // Flight-alone fits that failed (a non-finite flight) or could not be
+  // set up; their flights keep the pooled nuisances.
+  int failed = 0;
+  long simulations = 0;
 };
 
 struct FitParameter {
@@ -204,6 +230,8 @@ struct FitResult {
   int sandwich_clusters = 0;
   std::string sandwich_note;
   int bootstrap_replicates = 0, bootstrap_failed = 0;
+  // The nuisance polish's rounds (empty unless asked for).
+  std::vector<PolishRound> polish;
   std::vector<StaticFitResidual> static_rows;
   std::vector<StaticCurveFit> static_curves;
   std::vector<std::string> warnings, downweighted, notes;

@@ -90,6 +90,7 @@ class FitProblem {
   ParameterBlock& launch(int flight) { return blocks_[first_launch_ + flight]; }
   const ParameterBlock& launch(int flight) const { return blocks_[first_launch_ + flight]; }
   ParameterBlock* coefficients(const std::string& key);
+  const ParameterBlock* coefficients(const std::string& key) const;
   int coefficient_block_count() const { return first_launch_; }
   // Camera blocks: blocks()[first_camera() ...].
   int first_camera() const { return first_camera_; }
