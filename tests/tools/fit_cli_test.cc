@@ -38,6 +38,32 @@ TEST(FitCli, FitsThePaperBallsAndWritesTheReport) {
   EXPECT_NE(r.output.find("surface.cd"), std::string::npos);  // the stderr table
 }
 
+// --polish (nuisance_polish.h): the rounds in the report and the summary;
+// the fit itself is the same where every flight's nuisances were at their
+// best already.
+TEST(FitCli, PolishWritesItsRounds) {
+  const std::string dir = TempDir("fit-polish");
+  const std::string balls = "'" + PaperDir() + "/observations/balls.json' --free cd,cm,speed";
+  const RunResult plain = RunAerofit("fit " + balls + " --out plain.json", dir);
+  const RunResult r = RunAerofit("fit " + balls + " --polish --out fit.json", dir);
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json p = nlohmann::json::parse(ReadText(dir + "/plain.json"));
+  const nlohmann::json f = nlohmann::json::parse(ReadText(dir + "/fit.json"));
+  EXPECT_FALSE(p.contains("polish"));
+  ASSERT_TRUE(f.contains("polish"));
+  const nlohmann::json& rounds = f["polish"]["rounds"];
+  ASSERT_GE(rounds.size(), 1u);
+  EXPECT_GT(rounds[0]["flights"].get<int>(), 0);
+  for (const char* k : {"pooled", "given", "measured_spin", "turned_spin"}) {
+    EXPECT_TRUE(rounds[0]["moved_from"].contains(k)) << k;
+  }
+  EXPECT_LE(rounds.back()["chi2_solved"].get<double>(),
+            rounds[0]["chi2_before"].get<double>() + 1e-6);
+  EXPECT_LE(f["model"]["chi2"].get<double>(), p["model"]["chi2"].get<double>() + 0.1);
+  EXPECT_NE(r.output.find("nuisance polish"), std::string::npos) << r.output;
+}
+
 TEST(FitCli, UnidentifiableProblemIsSaidInPlainWords) {
   const std::string dir = TempDir("fit-unident");
   WriteText(dir + "/o.json", Observations(R"("x_end": {"value": 20, "sigma": 0.1})"));

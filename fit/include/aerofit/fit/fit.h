@@ -7,7 +7,8 @@
 //      (fit_problem.h, free_parameters.h);
 //   2. the solve, with the coefficients' bounds held by an active set
 //      (bounded_solve.h) and, if asked, robust reweighting of single
-//      observations (robust_reweighting.h);
+//      observations (robust_reweighting.h) and the nuisance polish
+//      (nuisance_polish.h);
 //   3. chi-square and each flight's residuals (fit_problem.h);
 //   4. identifiability: the rank of the Jacobian (identifiability.h);
 //   5. the covariance of the free parameters (covariance_report.h);
