@@ -1,6 +1,6 @@
 // aerofit track VIDEO [--fps 27] [--camera camera.json] [--out track.json]
 //     [--overlay montage.png|overlay.avi] [--seed x,y,w,h] [--colour SPEC]
-//     [--radius MIN,MAX] [--max-missed N] [--frames A-B]
+//     [--radius MIN,MAX] [--max-missed N] [--frames A-B] [--window on|off]
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -34,6 +34,7 @@ struct TrackCommandOptions {
   std::string radius;
   int max_missed = 6;
   std::string frames;
+  std::string window = "on";
   bool verbose = false;
 };
 
@@ -76,6 +77,10 @@ int RunTrack(const TrackCommandOptions& o) {
   if (o.max_missed < 0) throw InputError("--max-missed must be >= 0");
   to.max_missed = o.max_missed;
   if (!o.frames.empty()) to.frames = ParseFrameRange(o.frames, "--frames");
+  if (o.window != "on" && o.window != "off") {
+    throw InputError("--window '" + o.window + "': expected on or off");
+  }
+  to.window = o.window == "on";
   VideoSourceOptions vo;
   vo.fps = o.fps_given ? o.fps : 0.0;
   auto source = VideoSource::Open(o.video, vo);
@@ -196,6 +201,9 @@ const bool registered = RegisterCommand(
                        "Frames predicted before the track is given up (default 6)");
        sub->add_option("--frames", o->frames,
                        "A-B: track only these video frames (inclusive, from 0)");
+       sub->add_option("--window", o->window,
+                       "on|off: once the object is found, search only windows around the "
+                       "tracks' predictions, the whole frame every 16 frames (default on)");
        sub->add_flag("--verbose", o->verbose, "List every track followed, the object's marked");
        return [o] { return RunTrack(*o); };
      }});

@@ -193,6 +193,33 @@ TEST_F(VisionCliTest, RenderAndTrackExamplesWork) {
   r = Run("track F1.avi --out -");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["format"], "aerofit.track/1");
+  // --window off (every frame searched whole) follows the same flight to
+  // within a few hundredths of a pixel; another value is refused, naming
+  // the flag, and writes nothing.
+  r = Run("track F1.avi --window off --out off.json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json off = Json("off.json");
+  ASSERT_EQ(off["frames"].size(), t["frames"].size());
+  double diff2 = 0;
+  int both = 0;
+  for (std::size_t i = 0; i < t["frames"].size(); ++i) {
+    const auto& a = t["frames"][i];
+    const auto& b = off["frames"][i];
+    EXPECT_EQ(a["status"], b["status"]) << i;
+    if (a["status"] != "detected" || b["status"] != "detected") continue;
+    ++both;
+    const double du = a["uv"][0].get<double>() - b["uv"][0].get<double>();
+    const double dv = a["uv"][1].get<double>() - b["uv"][1].get<double>();
+    diff2 += du * du + dv * dv;
+  }
+  ASSERT_GE(both, found);
+  EXPECT_LT(std::sqrt(diff2 / both), 0.05);
+  for (const char* bad : {"maybe", "OFF", "0"}) {
+    r = Run(std::string("track F1.avi --window ") + bad + " --out bad.json");
+    EXPECT_EQ(r.code, 2) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--window"), std::string::npos) << r.err;
+    EXPECT_FALSE(Exists("bad.json"));
+  }
 }
 
 TEST_F(VisionCliTest, CalibrateExamplesWork) {

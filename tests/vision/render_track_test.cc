@@ -9,6 +9,8 @@
 #include <iostream>
 
 #include "aerofit/core/scenario.h"
+#include "aerofit/vision/background_model.h"
+#include "aerofit/vision/blob_detector.h"
 #include "aerofit/vision/camera_file.h"
 #include "aerofit/vision/ground_truth.h"
 #include "aerofit/vision/renderer.h"
@@ -120,6 +122,67 @@ INSTANTIATE_TEST_SUITE_P(Clips, RenderTrackTest,
                          [](const ::testing::TestParamInfo<ClipCase>& info) {
                            return info.param.name;
                          });
+
+// Search windows (TrackerOptions::window, the default) against every frame
+// searched whole, on the clip of the ball with a walking person and a bird:
+// the same frames detected, at the same positions within kWindowRmsPx RMS
+// and kWindowMaxPx at most (the background outside the windows follows the
+// scene only at whole-frame searches, background_model.h).
+constexpr double kWindowRmsPx = 0.02, kWindowMaxPx = 0.1;
+
+TEST(RenderTrackWindowTest, SearchWindowsKeepTheTrackOfTheBallWithDistractors) {
+  TempDir dir;
+  const Scenario scenario =
+      LoadScenario(dir.Write("scenario.json", aerofit::testing::BallScenarioJson()));
+  const CameraModel camera =
+      LoadCamera(dir.Write("camera.json", aerofit::testing::SideCameraJson(5.5, 2.9)));
+  RenderOptions ro;
+  ro.fps = 27;
+  ro.noise_sigma = 2.0;
+  ro.distractor = true;
+  ro.seed = 5;
+  const ClipRenderer renderer(scenario, camera, ro);
+  const std::string video = dir / "clip.avi";
+  const GroundTruth truth = RenderClip(renderer, video, video);
+
+  TrackerOptions whole;
+  whole.window = false;
+  const Track off = TrackVideo(VideoSource::Open(video).get(), whole);
+  auto source = VideoSource::Open(video);
+  const Track on = TrackVideo(source.get(), TrackerOptions{});
+  ASSERT_EQ(on.frames.size(), off.frames.size());
+  double sum2 = 0.0, largest = 0.0;
+  int n = 0;
+  for (std::size_t i = 0; i < on.frames.size(); ++i) {
+    ASSERT_EQ(on.frames[i].status, off.frames[i].status) << i;
+    if (on.frames[i].status != TrackStatus::kDetected) continue;
+    const double e = (on.frames[i].uv - off.frames[i].uv).norm();
+    sum2 += e * e;
+    largest = std::max(largest, e);
+    ++n;
+  }
+  ASSERT_GT(n, 40);
+  const double rms = std::sqrt(sum2 / n);
+  std::cout << "window on against off: " << n << " detections, RMS " << rms << " px, max "
+            << largest << " px; against the truth: on " << Compare(on, truth).rms << " px, off "
+            << Compare(off, truth).rms << " px\n";
+  EXPECT_LE(rms, kWindowRmsPx);
+  EXPECT_LE(largest, kWindowMaxPx);
+
+  // And most frames were searched in windows: the same loop as TrackVideo's
+  // second pass, on a median background of every other frame.
+  std::vector<cv::Mat> frames, samples;
+  source->Rewind();
+  VideoFrame f;
+  while (source->Read(&f)) frames.push_back(f.image.clone());
+  for (std::size_t k = 0; k < frames.size(); k += 2) samples.push_back(frames[k]);
+  BlobDetector detector(BlobDetectorOptions{}, MedianImage(samples));
+  Tracker tracker(TrackerOptions{}, frames[0].size());
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    DetectAndTrack(&detector, &tracker, frames[k], static_cast<int>(k), k / 27.0);
+  }
+  EXPECT_GT(tracker.windowed_frames(), static_cast<int>(frames.size()) / 2);
+}
 
 }  // namespace
 }  // namespace aerofit

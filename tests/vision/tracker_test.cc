@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <random>
 
@@ -136,6 +138,100 @@ TEST(TrackerTest, AStaticBlobIsNotTheObject) {
   EXPECT_TRUE(s[0].chosen);
   EXPECT_FALSE(s[1].chosen);
   EXPECT_GT(s[0].score, 5 * s[1].score);
+}
+
+// Steps `tracker` over frames [0, n) of the candidates scene(k), as
+// DetectAndTrack does: where the tracker searches windows, only the
+// candidates wholly inside one are seen. Returns the frames searched in
+// windows.
+int StepSearching(Tracker* tracker, int n,
+                  const std::function<std::vector<BlobCandidate>(int)>& scene) {
+  for (int k = 0; k < n; ++k) {
+    const double t = k / kFps;
+    std::vector<cv::Rect> windows;
+    const bool windowed = tracker->SearchWindows(t, &windows);
+    std::vector<BlobCandidate> seen;
+    for (const BlobCandidate& c : scene(k)) {
+      const cv::Rect box(static_cast<int>(c.uv.x() - c.radius_px) - 1,
+                         static_cast<int>(c.uv.y() - c.radius_px) - 1,
+                         static_cast<int>(2 * c.radius_px) + 3,
+                         static_cast<int>(2 * c.radius_px) + 3);
+      const bool inside = std::any_of(windows.begin(), windows.end(),
+                                      [&](const cv::Rect& w) { return (box & w) == box; });
+      if (!windowed || inside) seen.push_back(c);
+    }
+    tracker->Step(k, t, seen);
+  }
+  return tracker->windowed_frames();
+}
+
+// A second ball thrown from the right, from frame 20.
+constexpr int kSecondFrom = 20;
+Eigen::Vector2d SecondThrow(double t) {
+  const double s = t - kSecondFrom / kFps;
+  return {1150 - 500 * s, 620 - 850 * s + 500 * s * s};
+}
+
+TEST(TrackerTest, AnObjectThatAppearsAfterTheTrackIsEstablishedIsFoundByAFullScan) {
+  auto scene = [](int k) {
+    std::vector<BlobCandidate> c{Ball(Throw(k / kFps))};
+    if (k >= kSecondFrom) c.push_back(Ball(SecondThrow(k / kFps), 8));
+    return c;
+  };
+  const int n = 55;
+  auto second = [](const Tracker& tracker) -> std::optional<TrackSummary> {
+    for (const TrackSummary& s : tracker.Summaries()) {
+      if (s.mean_radius_px < 9) return s;
+    }
+    return std::nullopt;
+  };
+  TrackerOptions whole;
+  whole.window = false;
+  Tracker every_frame(whole, cv::Size(1280, 720));
+  EXPECT_EQ(StepSearching(&every_frame, n, scene), 0);
+  ASSERT_TRUE(second(every_frame));
+  EXPECT_EQ(second(every_frame)->first_frame, kSecondFrom);
+
+  TrackerOptions options;
+  Tracker windowed(options, cv::Size(1280, 720));
+  // The first ball is in flight (established) from its seventh detection;
+  // from then on most frames are searched in its window only.
+  EXPECT_GT(StepSearching(&windowed, n, scene), n / 2);
+  const std::optional<TrackSummary> s = second(windowed);
+  ASSERT_TRUE(s) << "the second ball was never found";
+  // Found at the first whole-frame search after it appeared, then followed
+  // in its own window to the end.
+  EXPECT_GT(s->first_frame, kSecondFrom);
+  EXPECT_LT(s->first_frame, kSecondFrom + options.full_scan_interval);
+  EXPECT_EQ(s->last_frame, n - 1);
+  EXPECT_EQ(s->detections, n - s->first_frame);
+}
+
+TEST(TrackerTest, AnObjectLostForLongerThanMaxMissedIsFoundAgainAtOnce) {
+  // The ball is hidden in frames 25-34, longer than max_missed: its track
+  // ends, and while no track is established every frame is searched whole.
+  auto scene = [](int k) {
+    std::vector<BlobCandidate> c;
+    if (k < 25 || k >= 35) c.push_back(Ball(Throw(k / kFps)));
+    return c;
+  };
+  Tracker tracker(TrackerOptions{}, cv::Size(1280, 720));
+  EXPECT_GT(StepSearching(&tracker, 55, scene), 10);
+  bool again = false;
+  for (const TrackSummary& s : tracker.Summaries()) {
+    if (s.first_frame == 35 && s.last_frame == 54 && s.detections == 20) again = true;
+  }
+  EXPECT_TRUE(again) << "not found again from the frame it reappeared";
+}
+
+TEST(TrackerTest, WithoutAnEstablishedTrackEveryFrameIsSearchedWhole) {
+  // A ball at rest (not in flight) never makes the tracker search windows.
+  Tracker tracker(TrackerOptions{}, cv::Size(1280, 720));
+  auto scene = [](int k) {
+    return std::vector<BlobCandidate>{
+        Ball(Eigen::Vector2d(640, 360) + Eigen::Vector2d(0.3 * std::sin(k), 0), 12)};
+  };
+  EXPECT_EQ(StepSearching(&tracker, 40, scene), 0);
 }
 
 }  // namespace

@@ -2,7 +2,10 @@
 // (the tracker's per-frame work; decoding excluded) on rendered clips of a
 // ball with distractors, 1280x720 and 1920x1080.
 //
-//   build-vision/tools/aerofit_bench --benchmark_filter=TrackFrames
+//   build/tools/aerofit_bench --benchmark_filter=TrackFrames
+//
+// BM_TrackFrames as `aerofit track` (search windows once the ball is found,
+// tracker.h); BM_TrackFramesWholeFrames with TrackerOptions::window off.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -58,36 +61,42 @@ const Clip& ClipOf(int width, int height) {
   return clips.emplace(width, std::move(clip)).first->second;
 }
 
-void BM_TrackFrames(benchmark::State& state) {
+void TrackFrames(benchmark::State& state, bool window) {
   cv::setNumThreads(1);
   const int width = static_cast<int>(state.range(0)), height = static_cast<int>(state.range(1));
   const Clip& clip = ClipOf(width, height);
   std::int64_t frames = 0;
-  int detected = 0;
+  int detected = 0, windowed = 0;
   for (auto _ : state) {
     state.PauseTiming();
     BlobDetector detector(BlobDetectorOptions{}, clip.background);
-    Tracker tracker(TrackerOptions{}, clip.background.size());
+    TrackerOptions options;
+    options.window = window;
+    Tracker tracker(options, clip.background.size());
     state.ResumeTiming();
     for (std::size_t k = 0; k < clip.frames.size(); ++k) {
-      const cv::Mat& image = clip.frames[k];
-      const std::vector<BlobCandidate> c = detector.Detect(image);
-      tracker.Step(static_cast<int>(k), k / 27.0, c,
-                   [&](const Eigen::Vector2d& uv, double r, const cv::Vec3f& bgr,
-                       BlobCandidate* out) { return detector.DetectNear(image, uv, r, bgr, out); });
+      DetectAndTrack(&detector, &tracker, clip.frames[k], static_cast<int>(k), k / 27.0);
     }
     frames += static_cast<std::int64_t>(clip.frames.size());
     state.PauseTiming();
     detected = tracker.Result("bench", 27).CountStatus(TrackStatus::kDetected);
+    windowed = tracker.windowed_frames();
     state.ResumeTiming();
   }
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
   state.counters["detected"] = detected;
+  state.counters["windowed"] = windowed;  // frames searched in windows only
   state.counters["frames"] = static_cast<double>(clip.frames.size());
 }
+void BM_TrackFrames(benchmark::State& state) { TrackFrames(state, true); }
+void BM_TrackFramesWholeFrames(benchmark::State& state) { TrackFrames(state, false); }
 
 // CPU time: the figure is per core, whatever else the machine runs.
+BENCHMARK(BM_TrackFramesWholeFrames)
+    ->Args({1280, 720})
+    ->Args({1920, 1080})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackFrames)->Args({1280, 720})->Args({1920, 1080})->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -12,6 +12,9 @@
 // time over the decoding time (docs/PERFORMANCE.md).
 //
 //   build/tools/aerofit_bench --benchmark_filter=TrackFromFile
+//
+// BM_TrackFromFileWholeFrames: the same with TrackerOptions::window off
+// (every frame searched whole: `aerofit track --window off`).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -81,7 +84,7 @@ void BM_VideoTrackAndFit(benchmark::State& state) {
 }
 BENCHMARK(BM_VideoTrackAndFit)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-void BM_TrackFromFile(benchmark::State& state) {
+void TrackFromFile(benchmark::State& state, bool window) {
   cv::setNumThreads(-1);  // the default, as in the program
   const std::string& clip = LobClip();
   using Clock = std::chrono::steady_clock;
@@ -98,7 +101,9 @@ void BM_TrackFromFile(benchmark::State& state) {
     const Clock::time_point t1 = Clock::now();
     {
       auto source = VideoSource::Open(clip);
-      const Track track = TrackVideo(source.get(), TrackerOptions{});
+      TrackerOptions options;
+      options.window = window;
+      const Track track = TrackVideo(source.get(), options);
       detected = track.CountStatus(TrackStatus::kDetected);
     }
     const Clock::time_point t2 = Clock::now();
@@ -112,6 +117,9 @@ void BM_TrackFromFile(benchmark::State& state) {
   state.counters["frames"] = frames;
   state.counters["detected"] = detected;
 }
+void BM_TrackFromFile(benchmark::State& state) { TrackFromFile(state, true); }
+void BM_TrackFromFileWholeFrames(benchmark::State& state) { TrackFromFile(state, false); }
+BENCHMARK(BM_TrackFromFileWholeFrames)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_TrackFromFile)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 }  // namespace

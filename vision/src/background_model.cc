@@ -139,12 +139,14 @@ void BackgroundModel::Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr,
   ++frames_;
   cv::Mat keep;
   cv::bitwise_not(foreground_small, keep);
-  // Every other frame at twice the rate: the same time constant, half the cost.
-  if (frames_ % 2 == 0) {
+  // Every other frame at twice the rate: the same time constant, half the
+  // cost; and whenever the image outside the windows missed an update.
+  if (frames_ % 2 == 0 || small_owed_) {
     cv::accumulateWeighted(small_bgr, small_f_, 1.0 - (1.0 - rate_) * (1.0 - rate_), keep);
     small_f_.convertTo(small_, CV_8UC3);
+    small_owed_ = false;
   }
-  if (full_interval_ > 0 && frames_ % full_interval_ == 0) {
+  if (full_interval_ > 0 && (frames_ % full_interval_ == 0 || full_owed_)) {
     cv::Mat keep_full;
     if (scale_ == 1) {
       keep_full = keep;
@@ -154,7 +156,48 @@ void BackgroundModel::Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr,
     const double a = 1.0 - std::pow(1.0 - rate_, full_interval_);
     cv::accumulateWeighted(frame_bgr, full_f_, a, keep_full);
     full_f_.convertTo(full_, CV_8UC3);
+    full_owed_ = false;
   }
+}
+
+void BackgroundModel::Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr,
+                             const cv::Mat& foreground_small,
+                             const std::vector<cv::Rect>& windows_small) {
+  ++frames_;
+  const bool small_due = frames_ % 2 == 0;
+  const bool full_due = full_interval_ > 0 && frames_ % full_interval_ == 0;
+  if (!small_due && !full_due) return;
+  // Overlapping windows are updated once: each pixel once per frame.
+  cv::Mat done(small_.size(), CV_8U, cv::Scalar(0));
+  const cv::Rect image(0, 0, small_.cols, small_.rows);
+  const double a_small = 1.0 - (1.0 - rate_) * (1.0 - rate_);
+  const double a_full = 1.0 - std::pow(1.0 - rate_, full_interval_);
+  for (const cv::Rect& w0 : windows_small) {
+    const cv::Rect w = w0 & image;
+    if (w.area() == 0) continue;
+    cv::Mat keep = done(w) | foreground_small(w);
+    cv::bitwise_not(keep, keep);
+    if (small_due) {
+      cv::Mat f = small_f_(w), b = small_(w);
+      cv::accumulateWeighted(small_bgr(w), f, a_small, keep);
+      f.convertTo(b, CV_8UC3);
+    }
+    if (full_due) {
+      const cv::Rect wf(w.x * scale_, w.y * scale_, w.width * scale_, w.height * scale_);
+      cv::Mat keep_full;
+      if (scale_ == 1) {
+        keep_full = keep;
+      } else {
+        cv::resize(keep, keep_full, wf.size(), 0, 0, cv::INTER_NEAREST);
+      }
+      cv::Mat f = full_f_(wf), b = full_(wf);
+      cv::accumulateWeighted(frame_bgr(wf), f, a_full, keep_full);
+      f.convertTo(b, CV_8UC3);
+    }
+    done(w).setTo(255);
+  }
+  small_owed_ = small_owed_ || small_due;
+  full_owed_ = full_owed_ || full_due;
 }
 
 }  // namespace aerofit

@@ -451,6 +451,20 @@ float Median(std::vector<float>* values) {
   return (*values)[values->size() / 2];
 }
 
+// Whether `box` lies inside one of `windows` without reaching its edge
+// where that edge is not the image's.
+bool InsideAWindow(const cv::Rect& box, const std::vector<cv::Rect>& windows, cv::Size image) {
+  for (const cv::Rect& w : windows) {
+    const int x0 = w.x > 0 ? w.x + 1 : 0, y0 = w.y > 0 ? w.y + 1 : 0;
+    const int x1 = w.x + w.width < image.width ? w.x + w.width - 1 : image.width;
+    const int y1 = w.y + w.height < image.height ? w.y + w.height - 1 : image.height;
+    if (box.x >= x0 && box.y >= y0 && box.x + box.width <= x1 && box.y + box.height <= y1) {
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 int AutoDetectionScale(int width) { return width >= 1800 ? 3 : (width >= 1280 ? 2 : 1); }
@@ -474,21 +488,85 @@ BlobDetector::BlobDetector(const BlobDetectorOptions& options, const cv::Mat& ba
   }
 }
 
+void BlobDetector::EstimateNoiseOnce(const cv::Mat& frame) {
+  if (noise_known_) return;
+  const int s = background_.scale();
+  background_.EstimateNoise(frame);
+  const double sigma = background_.noise_sigma();
+  threshold_ = std::max(options_.min_threshold, 6.0 * sigma / s);
+  full_threshold_ = std::max(0.6 * options_.min_threshold, 4.0 * sigma);
+  noise_known_ = true;
+}
+
 std::vector<BlobCandidate> BlobDetector::Detect(const cv::Mat& frame) {
   CV_Assert(frame.type() == CV_8UC3 && frame.size() == background_.full().size());
   const int s = background_.scale();
-  if (!noise_known_) {
-    background_.EstimateNoise(frame);
-    const double sigma = background_.noise_sigma();
-    threshold_ = std::max(options_.min_threshold, 6.0 * sigma / s);
-    full_threshold_ = std::max(0.6 * options_.min_threshold, 4.0 * sigma);
-    noise_known_ = true;
-  }
+  EstimateNoiseOnce(frame);
   Downsample(frame, s, &small_);
   cv::absdiff(small_, background_.small(), diff_);
   cv::cvtColor(diff_, gray_diff_, cv::COLOR_BGR2GRAY);
   cv::threshold(gray_diff_, mask_, threshold_, 255, cv::THRESH_BINARY);
   cv::dilate(mask_, mask_, cv::Mat());
+  std::vector<BlobCandidate> out = Candidates(frame, {});
+  background_.Update(frame, small_, mask_);
+  return out;
+}
+
+std::vector<BlobCandidate> BlobDetector::Detect(const cv::Mat& frame,
+                                                const std::vector<cv::Rect>& windows) {
+  CV_Assert(frame.type() == CV_8UC3 && frame.size() == background_.full().size());
+  const int s = background_.scale();
+  EstimateNoiseOnce(frame);
+  const cv::Size small_size = background_.small().size();
+  const cv::Rect small_image(0, 0, small_size.width, small_size.height);
+  // The windows at detection scale (outward to whole detection pixels).
+  std::vector<cv::Rect> small_windows;
+  for (const cv::Rect& w : windows) {
+    const int x0 = std::max(0, w.x / s), y0 = std::max(0, w.y / s);
+    const int x1 = (w.x + w.width + s - 1) / s, y1 = (w.y + w.height + s - 1) / s;
+    const cv::Rect r = cv::Rect(x0, y0, x1 - x0, y1 - y0) & small_image;
+    if (r.area() > 0) small_windows.push_back(r);
+  }
+  // At scale 1 the frame itself (as Downsample does); otherwise a buffer of
+  // the detector's own.
+  if (s == 1) {
+    small_ = frame;
+  } else {
+    small_.create(small_size, CV_8UC3);
+  }
+  diff_.create(small_size, CV_8UC3);
+  gray_diff_.create(small_size, CV_8U);
+  mask_.create(small_size, CV_8U);
+  mask_.setTo(0);
+  // Each window as Detect makes it: a detection pixel depends only on its
+  // own full-resolution block (area averages for scale 2, samples on the
+  // block's pixels for scale 3), so a window's pixels are those of the
+  // whole frame's.
+  cv::Mat thresholded(small_size, CV_8U, cv::Scalar(0));
+  for (const cv::Rect& r : small_windows) {
+    cv::Mat small = small_(r);
+    if (s > 1) {
+      const cv::Rect full(r.x * s, r.y * s, r.width * s, r.height * s);
+      cv::resize(frame(full), small, r.size(), 0, 0, s == 2 ? cv::INTER_AREA : cv::INTER_LINEAR);
+    }
+    cv::Mat diff = diff_(r), gray = gray_diff_(r), thr = thresholded(r);
+    cv::absdiff(small, background_.small()(r), diff);
+    cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
+    cv::threshold(gray, thr, threshold_, 255, cv::THRESH_BINARY);
+  }
+  // Dilated as a whole (outside the windows the mask is empty), then kept
+  // to the windows: what a window's edge pixels would take from outside
+  // is not known.
+  cv::dilate(thresholded, thresholded, cv::Mat());
+  for (const cv::Rect& r : small_windows) thresholded(r).copyTo(mask_(r));
+  std::vector<BlobCandidate> out = Candidates(frame, small_windows);
+  background_.Update(frame, small_, mask_, small_windows);
+  return out;
+}
+
+std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
+                                                    const std::vector<cv::Rect>& windows_small) {
+  const int s = background_.scale();
   // Grana's algorithm: three times faster here than the default one.
   const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S,
                                                  cv::CCL_GRANA);
@@ -523,9 +601,18 @@ std::vector<BlobCandidate> BlobDetector::Detect(const cv::Mat& frame) {
   std::vector<BlobCandidate> out;
   out.reserve(order.size());
   for (std::size_t j = 0; j < order.size(); ++j) {
-    if (found[j]) out.push_back(refined[j]);
+    if (!found[j]) continue;
+    out.push_back(refined[j]);
+    // A component that reaches a window's edge (inside the image) may go on
+    // beyond it: not all of it was seen.
+    if (!windows_small.empty()) {
+      const int i = order[j];
+      const cv::Rect box(stats_.at<int>(i, cv::CC_STAT_LEFT), stats_.at<int>(i, cv::CC_STAT_TOP),
+                         stats_.at<int>(i, cv::CC_STAT_WIDTH),
+                         stats_.at<int>(i, cv::CC_STAT_HEIGHT));
+      if (!InsideAWindow(box, windows_small, mask_.size())) out.back().touches_border = true;
+    }
   }
-  background_.Update(frame, small_, mask_);
   return out;
 }
 

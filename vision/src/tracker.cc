@@ -290,6 +290,77 @@ void Tracker::Step(int frame, double t, const std::vector<BlobCandidate>& candid
   }
 }
 
+bool Tracker::Established(const Hypothesis& h) const {
+  const int n = static_cast<int>(h.obs.size());
+  if (!h.confirmed || h.misses > 0 || n < kFlightWindow) return false;
+  const auto begin = h.obs.end() - kFlightWindow;
+  double r = 0.0;
+  for (auto o = begin; o != h.obs.end(); ++o) r += o->candidate.radius_px / kFlightWindow;
+  const int frames = FramePosition(h.obs.back().frame) - FramePosition(begin->frame);
+  const double moved = (h.obs.back().candidate.uv - begin->candidate.uv).norm();
+  return moved >= frames * (0.5 * r + 1.0) &&
+         ParabolaResidual(begin, h.obs.end()) <= std::max(0.75, 0.08 * r);
+}
+
+bool Tracker::SearchWindows(double t, std::vector<cv::Rect>* windows) {
+  windows->clear();
+  const int next = static_cast<int>(frames_.size());
+  auto whole = [&] {
+    windows->clear();
+    last_full_scan_ = next;
+    return false;
+  };
+  if (!options_.window || last_full_scan_ < 0 ||
+      next - last_full_scan_ >= options_.full_scan_interval) {
+    return whole();
+  }
+  if (options_.seed && !seed_found_) return whole();
+  if (std::none_of(active_.begin(), active_.end(),
+                   [&](const Hypothesis& h) { return Established(h); })) {
+    return whole();
+  }
+  const int s =
+      options_.detector.scale > 0 ? options_.detector.scale : AutoDetectionScale(size_.width);
+  const cv::Rect image(0, 0, size_.width, size_.height);
+  double area = 0.0;
+  for (const Hypothesis& h : active_) {
+    const BlobCandidate& last = h.obs.back().candidate;
+    const double r = std::sqrt(h.area / std::numbers::pi);
+    Eigen::Vector2d p;
+    double search;
+    if (h.obs.size() >= 2) {
+      ConstantAccelerationFilter f = h.filter;
+      f.Predict(t);
+      p = f.position();
+      // Step's gate along the filter's least certain axis, and its reach
+      // for a candidate up to 3x the track's area.
+      const double var =
+          f.PositionVariance().maxCoeff() + std::max(h.meas_var, 1.0) + kGateFloorVar;
+      search = std::min(std::sqrt(options_.gate_chi2 * var),
+                        3.0 * (2.0 * std::sqrt(3.0) * std::max(r, last.radius_px) + 5.0));
+    } else {
+      p = last.uv;
+      search = max_speed_ * (t - h.obs.back().t) + 2.0 * last.radius_px + 3.0;
+    }
+    // The blob around its centroid, and the margin its fine region and
+    // dilation take (blob_detector.cc).
+    const double half = search + 1.8 * std::max({last.major_px, last.radius_px, r}) + 4.0 + 2.0 * s;
+    if (!std::isfinite(half) || !p.allFinite()) return whole();
+    const cv::Rect w = cv::Rect(static_cast<int>(std::floor(p.x() - half)),
+                                static_cast<int>(std::floor(p.y() - half)),
+                                static_cast<int>(std::ceil(2.0 * half)) + 1,
+                                static_cast<int>(std::ceil(2.0 * half)) + 1) &
+                       image;
+    if (w.area() == 0) continue;
+    area += w.area();
+    windows->push_back(w);
+  }
+  // Windows over half the frame: the whole frame costs little more.
+  if (area > 0.5 * image.area()) return whole();
+  ++windowed_frames_;
+  return true;
+}
+
 double Tracker::Score(const Hypothesis& h) const {
   double q = 0.0, r = 0.0;
   Eigen::Vector2d lo = h.obs[0].candidate.uv, hi = lo;
@@ -743,11 +814,7 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
       ++k;
       continue;
     }
-    const std::vector<BlobCandidate> candidates = detector.Detect(frame.image);
-    tracker.Step(frame.index, frame.t, candidates,
-                 [&](const Eigen::Vector2d& uv, double r, const cv::Vec3f& bgr, BlobCandidate* c) {
-                   return detector.DetectNear(frame.image, uv, r, bgr, c);
-                 });
+    DetectAndTrack(&detector, &tracker, frame.image, frame.index, frame.t);
     ++k;
     if (progress) progress(n_frames + k, 2 * n_frames);
   }
@@ -768,6 +835,18 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
     throw WorkError(msg.str());
   }
   return track;
+}
+
+void DetectAndTrack(BlobDetector* detector, Tracker* tracker, const cv::Mat& image, int frame,
+                    double t) {
+  std::vector<cv::Rect> windows;
+  const std::vector<BlobCandidate> candidates = tracker->SearchWindows(t, &windows)
+                                                    ? detector->Detect(image, windows)
+                                                    : detector->Detect(image);
+  tracker->Step(frame, t, candidates,
+                [&](const Eigen::Vector2d& uv, double r, const cv::Vec3f& bgr, BlobCandidate* c) {
+                  return detector->DetectNear(image, uv, r, bgr, c);
+                });
 }
 
 cv::Rect2d ParseSeedRegion(const std::string& text) {

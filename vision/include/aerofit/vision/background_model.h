@@ -6,7 +6,12 @@
 //   B <- (1 - a) B + a I   where the pixel is not foreground,
 // every other frame at the detection scale and every `full_interval` frames at
 // full resolution (a = 1 - (1 - a)^interval there), so that slow drift and
-// lighting changes are absorbed. The sensor noise per channel is estimated
+// lighting changes are absorbed. When detection works only in windows
+// (tracker.h), those updates are made in the windows only, and the rest of
+// the image catches up at the next whole-frame update with one update at
+// each scale (the same rate): outside the windows the background follows
+// the scene more slowly (one update per whole-frame scan instead of one per
+// 2 and per `full_interval` frames). The sensor noise per channel is estimated
 // once, robustly, from the first frame's difference to the median.
 #ifndef AEROFIT_VISION_BACKGROUND_MODEL_H_
 #define AEROFIT_VISION_BACKGROUND_MODEL_H_
@@ -40,12 +45,19 @@ class BackgroundModel {
   // Absorbs a frame: `small_bgr` at detection scale, `foreground_small` its
   // foreground mask (non-zero = do not update).
   void Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr, const cv::Mat& foreground_small);
+  // The same in `windows_small` only (rectangles at detection scale, inside
+  // the image; `small_bgr` and `foreground_small` need be valid only there).
+  void Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr, const cv::Mat& foreground_small,
+              const std::vector<cv::Rect>& windows_small);
 
  private:
   int scale_;
   double rate_;
   int full_interval_;
   int frames_ = 0;
+  // An update at this scale was made in windows only since the last
+  // whole-frame update.
+  bool small_owed_ = false, full_owed_ = false;
   cv::Mat full_, full_f_, small_, small_f_;
   double noise_sigma_ = 0.0;
 };

@@ -87,6 +87,13 @@ class BlobDetector {
 
   // The candidates of one 8-bit BGR frame; updates the background.
   std::vector<BlobCandidate> Detect(const cv::Mat& frame_bgr);
+  // The same looking only in `windows` (full resolution; the tracker's
+  // search windows, tracker.h): the foreground, its components and the
+  // background's update are made there only (BackgroundModel::Update). A
+  // component that reaches a window's edge inside the image may be cut:
+  // it is marked touches_border (not a measurement). Inside the windows the
+  // candidates are those Detect finds, but for the background outside them.
+  std::vector<BlobCandidate> Detect(const cv::Mat& frame_bgr, const std::vector<cv::Rect>& windows);
 
   // Looks again near `uv` (the track's prediction, after Detect on the same
   // frame) for an object of colour `bgr` and about `radius_px`, among pixels
@@ -106,6 +113,11 @@ class BlobDetector {
   int scale() const { return background_.scale(); }
 
  private:
+  void EstimateNoiseOnce(const cv::Mat& frame_bgr);
+  // Components of mask_ into candidates (`windows_small`: where the mask is
+  // valid, at detection scale; empty for the whole frame).
+  std::vector<BlobCandidate> Candidates(const cv::Mat& frame_bgr,
+                                        const std::vector<cv::Rect>& windows_small);
   bool Refine(const cv::Mat& frame_bgr, const cv::Mat& labels, int label, const cv::Rect& small_box,
               BlobCandidate* out) const;
 

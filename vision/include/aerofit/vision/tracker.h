@@ -35,6 +35,21 @@
 // the mid-exposure position by up to that much), "predicted" (the
 // filter's extrapolation) across gaps of at most max_missed frames, "lost"
 // elsewhere.
+//
+// Search windows (TrackerOptions::window): once a track is established
+// (confirmed, detected in the last frame, and over its last seven
+// detections moving by at least half a radius per frame along a parabola:
+// the object in flight), a frame is searched only in a window around every
+// live track's prediction (BlobDetector::Detect with windows): the gate
+// (gate_chi2 of the prediction's variance and the measurement's) or the
+// reach of a second detection for a track of one, capped by WithinReach,
+// plus the object's size (its moment ellipse, 1.8x for the growth the size
+// test allows) and a margin. Every full_scan_interval frames, and whenever
+// no track is established (the object lost, or missed in the last frame, or
+// not yet found; or a seed region not yet found), or the windows would cover
+// half the image, the whole frame is searched: new objects start tracks
+// there, at most full_scan_interval - 1 frames late. Outside the windows the
+// background follows the scene only at those frames (background_model.h).
 #ifndef AEROFIT_VISION_TRACKER_H_
 #define AEROFIT_VISION_TRACKER_H_
 
@@ -81,6 +96,11 @@ struct TrackerOptions {
   // Add the scatter the track shows about its own smooth path to the
   // detector's sigmas where they fall short of it (track_noise.h).
   bool scatter_sigmas = true;
+  // Search only windows around the tracks' predictions once a track is
+  // established (see above); false: every frame whole (--window off).
+  bool window = true;
+  // With `window`, the whole frame every this many frames.
+  int full_scan_interval = 16;
 };
 
 // One track the tracker followed (the object's or a distractor's), for
@@ -105,6 +125,13 @@ class Tracker {
   // matched it (BlobDetector::DetectNear): position, radius, colour.
   using Redetector = std::function<bool(const Eigen::Vector2d& uv, double radius_px,
                                         const cv::Vec3f& bgr, BlobCandidate* out)>;
+
+  // Where to look in the next frame (time t; call once per frame, before
+  // its Step): false for the whole frame, else `windows` (full resolution,
+  // inside the image) around every live track's prediction.
+  bool SearchWindows(double t, std::vector<cv::Rect>* windows);
+  // Frames searched in windows so far.
+  int windowed_frames() const { return windowed_frames_; }
 
   // Adds one frame's candidates. Confirmed tracks left without one ask
   // `redetect`, if given.
@@ -147,6 +174,8 @@ class Tracker {
   };
 
   double Score(const Hypothesis& h) const;
+  // Confirmed, detected in the last frame and flying (see SearchWindows).
+  bool Established(const Hypothesis& h) const;
   // The hypotheses that make the object's track, in time order.
   std::vector<const Hypothesis*> Chain() const;
   int FramePosition(int frame) const;  // index in frames_
@@ -160,7 +189,15 @@ class Tracker {
   std::vector<Hypothesis> active_, finished_;
   int next_id_ = 0;
   bool seed_found_ = false;
+  int last_full_scan_ = -1;  // index in frames_ of the last whole-frame search
+  int windowed_frames_ = 0;
 };
+
+// One frame of TrackVideo's second pass: the candidates (in the tracker's
+// search windows when it gives some) and their association (Step, with
+// BlobDetector::DetectNear to look again).
+void DetectAndTrack(BlobDetector* detector, Tracker* tracker, const cv::Mat& image, int frame,
+                    double t);
 
 // Tracks the object through a whole video: a first pass samples frames for
 // the median background, a second detects and tracks; then the track is
