@@ -130,8 +130,8 @@ INSTANTIATE_TEST_SUITE_P(Clips, RenderTrackTest,
 // scene only at whole-frame searches, background_model.h).
 constexpr double kWindowRmsPx = 0.02, kWindowMaxPx = 0.1;
 
-TEST(RenderTrackWindowTest, SearchWindowsKeepTheTrackOfTheBallWithDistractors) {
-  TempDir dir;
+// The clip of the ball with a walking person and a bird (as ball_distractors).
+GroundTruth RenderBallWithDistractors(const TempDir& dir, const std::string& video) {
   const Scenario scenario =
       LoadScenario(dir.Write("scenario.json", aerofit::testing::BallScenarioJson()));
   const CameraModel camera =
@@ -142,8 +142,13 @@ TEST(RenderTrackWindowTest, SearchWindowsKeepTheTrackOfTheBallWithDistractors) {
   ro.distractor = true;
   ro.seed = 5;
   const ClipRenderer renderer(scenario, camera, ro);
+  return RenderClip(renderer, video, video);
+}
+
+TEST(RenderTrackWindowTest, SearchWindowsKeepTheTrackOfTheBallWithDistractors) {
+  TempDir dir;
   const std::string video = dir / "clip.avi";
-  const GroundTruth truth = RenderClip(renderer, video, video);
+  const GroundTruth truth = RenderBallWithDistractors(dir, video);
 
   TrackerOptions whole;
   whole.window = false;
@@ -182,6 +187,31 @@ TEST(RenderTrackWindowTest, SearchWindowsKeepTheTrackOfTheBallWithDistractors) {
     DetectAndTrack(&detector, &tracker, frames[k], static_cast<int>(k), k / 27.0);
   }
   EXPECT_GT(tracker.windowed_frames(), static_cast<int>(frames.size()) / 2);
+}
+
+// Pass 2 tracks the frames pass 1 kept (TrackerOptions::frame_cache_mb):
+// the same frames as decoding them again, so the same track to the last
+// digit, whether all, some (the rest decoded again) or none were kept.
+TEST(RenderTrackWindowTest, FramesKeptFromTheFirstPassGiveTheSameTrack) {
+  TempDir dir;
+  const std::string video = dir / "clip.avi";
+  RenderBallWithDistractors(dir, video);
+  auto track = [&](double mb) {
+    TrackerOptions options;
+    options.frame_cache_mb = mb;
+    return TrackVideo(VideoSource::Open(video).get(), options);
+  };
+  const Track all = track(1024), some = track(20), none = track(0);  // 20 MiB: 7 frames
+  ASSERT_GT(all.CountStatus(TrackStatus::kDetected), 40);
+  for (const Track* t : {&some, &none}) {
+    ASSERT_EQ(t->frames.size(), all.frames.size());
+    for (std::size_t i = 0; i < all.frames.size(); ++i) {
+      EXPECT_EQ(t->frames[i].status, all.frames[i].status) << i;
+      EXPECT_EQ(t->frames[i].uv, all.frames[i].uv) << i;
+      EXPECT_EQ(t->frames[i].sigma_px, all.frames[i].sigma_px) << i;
+      EXPECT_EQ(t->frames[i].t, all.frames[i].t) << i;
+    }
+  }
 }
 
 }  // namespace

@@ -14,7 +14,9 @@
 //   build/tools/aerofit_bench --benchmark_filter=TrackFromFile
 //
 // BM_TrackFromFileWholeFrames: the same with TrackerOptions::window off
-// (every frame searched whole: `aerofit track --window off`).
+// (every frame searched whole: `aerofit track --window off`); the NoCache
+// variants with TrackerOptions::frame_cache_mb = 0 (every frame decoded
+// twice).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -84,7 +86,7 @@ void BM_VideoTrackAndFit(benchmark::State& state) {
 }
 BENCHMARK(BM_VideoTrackAndFit)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-void TrackFromFile(benchmark::State& state, bool window) {
+void TrackFromFile(benchmark::State& state, bool window, double frame_cache_mb = 1024) {
   cv::setNumThreads(-1);  // the default, as in the program
   const std::string& clip = LobClip();
   using Clock = std::chrono::steady_clock;
@@ -103,6 +105,7 @@ void TrackFromFile(benchmark::State& state, bool window) {
       auto source = VideoSource::Open(clip);
       TrackerOptions options;
       options.window = window;
+      options.frame_cache_mb = frame_cache_mb;
       const Track track = TrackVideo(source.get(), options);
       detected = track.CountStatus(TrackStatus::kDetected);
     }
@@ -119,6 +122,13 @@ void TrackFromFile(benchmark::State& state, bool window) {
 }
 void BM_TrackFromFile(benchmark::State& state) { TrackFromFile(state, true); }
 void BM_TrackFromFileWholeFrames(benchmark::State& state) { TrackFromFile(state, false); }
+void BM_TrackFromFileNoCache(benchmark::State& state) { TrackFromFile(state, true, 0); }
+void BM_TrackFromFileWholeFramesNoCache(benchmark::State& state) { TrackFromFile(state, false, 0); }
+BENCHMARK(BM_TrackFromFileWholeFramesNoCache)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
+BENCHMARK(BM_TrackFromFileNoCache)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_TrackFromFileWholeFrames)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 BENCHMARK(BM_TrackFromFile)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 

@@ -507,7 +507,7 @@ std::vector<BlobCandidate> BlobDetector::Detect(const cv::Mat& frame) {
   cv::cvtColor(diff_, gray_diff_, cv::COLOR_BGR2GRAY);
   cv::threshold(gray_diff_, mask_, threshold_, 255, cv::THRESH_BINARY);
   cv::dilate(mask_, mask_, cv::Mat());
-  std::vector<BlobCandidate> out = Candidates(frame, {});
+  std::vector<BlobCandidate> out = Candidates(frame, {}, cv::Rect(0, 0, mask_.cols, mask_.rows));
   background_.Update(frame, small_, mask_);
   return out;
 }
@@ -537,19 +537,23 @@ std::vector<BlobCandidate> BlobDetector::Detect(const cv::Mat& frame,
   diff_.create(small_size, CV_8UC3);
   gray_diff_.create(small_size, CV_8U);
   mask_.create(small_size, CV_8U);
-  mask_.setTo(0);
+  if (small_windows.empty()) return Detect(frame);
+  // Everything below within the windows' bounding box.
+  cv::Rect bound = small_windows[0];
+  for (const cv::Rect& r : small_windows) bound |= r;
   // Each window as Detect makes it: a detection pixel depends only on its
   // own full-resolution block (area averages for scale 2, samples on the
   // block's pixels for scale 3), so a window's pixels are those of the
-  // whole frame's.
-  cv::Mat thresholded(small_size, CV_8U, cv::Scalar(0));
+  // whole frame's (for a frame whose size is a multiple of the scale).
+  window_mask_.create(bound.size(), CV_8U);
+  window_mask_.setTo(0);
   for (const cv::Rect& r : small_windows) {
     cv::Mat small = small_(r);
     if (s > 1) {
       const cv::Rect full(r.x * s, r.y * s, r.width * s, r.height * s);
       cv::resize(frame(full), small, r.size(), 0, 0, s == 2 ? cv::INTER_AREA : cv::INTER_LINEAR);
     }
-    cv::Mat diff = diff_(r), gray = gray_diff_(r), thr = thresholded(r);
+    cv::Mat diff = diff_(r), gray = gray_diff_(r), thr = window_mask_(r - bound.tl());
     cv::absdiff(small, background_.small()(r), diff);
     cv::cvtColor(diff, gray, cv::COLOR_BGR2GRAY);
     cv::threshold(gray, thr, threshold_, 255, cv::THRESH_BINARY);
@@ -557,19 +561,40 @@ std::vector<BlobCandidate> BlobDetector::Detect(const cv::Mat& frame,
   // Dilated as a whole (outside the windows the mask is empty), then kept
   // to the windows: what a window's edge pixels would take from outside
   // is not known.
-  cv::dilate(thresholded, thresholded, cv::Mat());
-  for (const cv::Rect& r : small_windows) thresholded(r).copyTo(mask_(r));
-  std::vector<BlobCandidate> out = Candidates(frame, small_windows);
+  cv::dilate(window_mask_, window_mask_, cv::Mat());
+  mask_(bound).setTo(0);
+  for (const cv::Rect& r : small_windows) window_mask_(r - bound.tl()).copyTo(mask_(r));
+  std::vector<BlobCandidate> out = Candidates(frame, small_windows, bound);
   background_.Update(frame, small_, mask_, small_windows);
   return out;
 }
 
 std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
-                                                    const std::vector<cv::Rect>& windows_small) {
+                                                    const std::vector<cv::Rect>& windows_small,
+                                                    const cv::Rect& bound) {
   const int s = background_.scale();
-  // Grana's algorithm: three times faster here than the default one.
-  const int n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S,
-                                                 cv::CCL_GRANA);
+  int n = 0;
+  if (bound.size() == mask_.size()) {
+    // Grana's algorithm: three times faster here than the default one.
+    n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S,
+                                         cv::CCL_GRANA);
+  } else {
+    // In `bound` only, into the whole image's labels: zero for 4 pixels
+    // around it (Refine reads the labels up to kRegionGrowPx + s full-
+    // resolution pixels beyond a component), older labels further out.
+    labels_.create(mask_.size(), CV_32S);
+    const cv::Rect ring = cv::Rect(bound.x - 4, bound.y - 4, bound.width + 8, bound.height + 8) &
+                          cv::Rect(0, 0, mask_.cols, mask_.rows);
+    labels_(ring).setTo(0);
+    cv::Mat labels = labels_(bound);
+    n = cv::connectedComponentsWithStats(mask_(bound), labels, stats_, centroids_, 8, CV_32S,
+                                         cv::CCL_GRANA);
+    CV_Assert(labels.data == labels_(bound).data);
+    for (int i = 1; i < n; ++i) {
+      stats_.at<int>(i, cv::CC_STAT_LEFT) += bound.x;
+      stats_.at<int>(i, cv::CC_STAT_TOP) += bound.y;
+    }
+  }
   // The largest components that could be an object, largest first.
   std::vector<int> order;
   const double max_extent = 2.5 * options_.max_radius_px / s;

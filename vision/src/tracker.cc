@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -11,6 +12,7 @@
 #include <limits>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -356,7 +358,7 @@ bool Tracker::SearchWindows(double t, std::vector<cv::Rect>* windows) {
     windows->push_back(w);
   }
   // Windows over half the frame: the whole frame costs little more.
-  if (area > 0.5 * image.area()) return whole();
+  if (windows->empty() || area > 0.5 * image.area()) return whole();
   ++windowed_frames_;
   return true;
 }
@@ -598,8 +600,10 @@ namespace {
 // Next after the frames before it, where Read would have thrown it.
 class DecodingThread {
  public:
-  DecodingThread(VideoSource* source, std::size_t capacity) : capacity_(capacity) {
-    thread_ = std::thread([this, source] { Run(source); });
+  // From frame `first` on (the frames before it decoded, not converted:
+  // VideoSource::Skip).
+  DecodingThread(VideoSource* source, std::size_t capacity, int first = 0) : capacity_(capacity) {
+    thread_ = std::thread([this, source, first] { Run(source, first); });
   }
   ~DecodingThread() {
     {
@@ -630,10 +634,13 @@ class DecodingThread {
   }
 
  private:
-  void Run(VideoSource* source) {
+  void Run(VideoSource* source, int first) {
     try {
       source->Rewind();
       VideoFrame frame;
+      for (int i = 0; i < first && !stop_; ++i) {
+        if (!source->Skip(&frame)) break;
+      }
       while (source->Read(&frame)) {
         std::unique_lock<std::mutex> lock(mutex_);
         changed_.wait(lock, [&] { return queue_.size() < capacity_ || stop_; });
@@ -663,7 +670,8 @@ class DecodingThread {
   std::condition_variable changed_;
   std::deque<VideoFrame> queue_;
   std::vector<cv::Mat> spare_;  // images the caller is done with
-  bool done_ = false, stop_ = false;
+  bool done_ = false;
+  std::atomic<bool> stop_ = false;  // also read while skipping, unlocked
   std::exception_ptr error_;
   std::thread thread_;
 };
@@ -729,6 +737,59 @@ class SampleStore {
   bool failed_ = false;
 };
 
+// The video's first frames as pass 1 decodes them, for pass 2 (which then
+// need not decode them again), in one block of memory that asks for
+// transparent huge pages (as SampleStore) reserved for at most `bytes`;
+// frames beyond it are not kept.
+class FrameCache {
+ public:
+  explicit FrameCache(std::size_t bytes) : bytes_(bytes) {}
+  ~FrameCache() {
+    if (base_ != nullptr) munmap(base_, bytes_);
+  }
+  FrameCache(const FrameCache&) = delete;
+  FrameCache& operator=(const FrameCache&) = delete;
+
+  // Keeps a copy of `frame` (the next one of the video); false, and from
+  // then on nothing is kept, when it does not fit.
+  bool Add(const VideoFrame& frame) {
+    if (full_) return false;
+    const cv::Mat& image = frame.image;
+    const std::size_t frame_bytes = image.total() * image.elemSize();
+    if (base_ == nullptr && bytes_ >= frame_bytes) {
+      void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE,
+                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+      if (p != MAP_FAILED) {
+        base_ = static_cast<uchar*>(p);
+#ifdef MADV_HUGEPAGE
+        madvise(base_, bytes_, MADV_HUGEPAGE);
+#endif
+      }
+    }
+    if (base_ == nullptr || !image.isContinuous() || used_ + frame_bytes > bytes_ ||
+        (!frames_.empty() &&
+         (image.size() != frames_[0].image.size() || image.type() != frames_[0].image.type()))) {
+      full_ = true;
+      return false;
+    }
+    VideoFrame copy{frame.index, frame.t,
+                    cv::Mat(image.rows, image.cols, image.type(), base_ + used_)};
+    image.copyTo(copy.image);
+    used_ += frame_bytes;
+    frames_.push_back(std::move(copy));
+    return true;
+  }
+  int size() const { return static_cast<int>(frames_.size()); }
+  // Frame i (< size()): its image refers to the cache.
+  const VideoFrame& operator[](int i) const { return frames_[i]; }
+
+ private:
+  std::size_t bytes_, used_ = 0;
+  uchar* base_ = nullptr;
+  bool full_ = false;
+  std::vector<VideoFrame> frames_;
+};
+
 }  // namespace
 
 Track TrackVideo(VideoSource* source, const TrackerOptions& options,
@@ -743,9 +804,15 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
   VideoFrame frame;
   std::vector<double> times;
   SampleStore store(2 * wanted);
-  while (n_frames % step == 0 ? source->Read(&frame) : source->Skip(&frame)) {
+  FrameCache cache(static_cast<std::size_t>(std::max(0.0, options.frame_cache_mb)) << 20);
+  bool caching = options.frame_cache_mb > 0;
+  for (;;) {
+    const bool sample = n_frames % step == 0;
+    if (!(caching || sample ? source->Read(&frame) : source->Skip(&frame))) break;
+    caching = caching && cache.Add(frame);
     times.push_back(frame.t);
-    if (n_frames % step == 0) samples.push_back(store.Copy(frame.image));
+    if (sample)
+      samples.push_back(caching ? cache[cache.size() - 1].image : store.Copy(frame.image));
     if (static_cast<int>(samples.size()) >= 2 * wanted) {
       // More frames than the container said: keep every other one.
       std::vector<cv::Mat> half;
@@ -799,16 +866,24 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
                          std::to_string(missing));
     }
   }
-  // Pass 2: detect and track, the frames decoded on another thread (which
-  // starts while the median is computed).
-  DecodingThread decoded(source, 4);
+  // Pass 2: detect and track, the frames pass 1 kept, then the others
+  // decoded on another thread (which starts while the median is computed).
+  std::optional<DecodingThread> decoded;
+  if (cache.size() < n_frames) decoded.emplace(source, 4, cache.size());
   const cv::Mat background = MedianImage(samples);
   samples.clear();
   store.Unmap();
   BlobDetector detector(options.detector, background);
   Tracker tracker(options, background.size());
   int k = 0;
-  while (decoded.Next(&frame)) {
+  frame = VideoFrame{};
+  for (;;) {
+    if (k < cache.size()) {
+      frame = cache[k];
+    } else {
+      if (k == cache.size()) frame = VideoFrame{};  // not an image of the cache
+      if (!decoded || !decoded->Next(&frame)) break;
+    }
     if (options.frames &&
         (frame.index < options.frames->first || frame.index > options.frames->second)) {
       ++k;

@@ -114,10 +114,12 @@ class BlobDetector {
 
  private:
   void EstimateNoiseOnce(const cv::Mat& frame_bgr);
-  // Components of mask_ into candidates (`windows_small`: where the mask is
-  // valid, at detection scale; empty for the whole frame).
+  // Components of mask_ within `bound` into candidates (`windows_small`:
+  // where the mask is valid, at detection scale, inside `bound`; empty for
+  // the whole frame).
   std::vector<BlobCandidate> Candidates(const cv::Mat& frame_bgr,
-                                        const std::vector<cv::Rect>& windows_small);
+                                        const std::vector<cv::Rect>& windows_small,
+                                        const cv::Rect& bound);
   bool Refine(const cv::Mat& frame_bgr, const cv::Mat& labels, int label, const cv::Rect& small_box,
               BlobCandidate* out) const;
 
@@ -126,7 +128,7 @@ class BlobDetector {
   double threshold_ = 0.0;       // coarse, luma of |I - B| at detection scale
   double full_threshold_ = 0.0;  // fine, |I - B| at full resolution
   bool noise_known_ = false;
-  cv::Mat small_, diff_, gray_diff_, mask_, labels_, stats_, centroids_;
+  cv::Mat small_, diff_, gray_diff_, mask_, window_mask_, labels_, stats_, centroids_;
 };
 
 // The detection scale BlobDetectorOptions::scale = 0 picks for a frame width.

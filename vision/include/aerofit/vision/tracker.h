@@ -101,6 +101,10 @@ struct TrackerOptions {
   bool window = true;
   // With `window`, the whole frame every this many frames.
   int full_scan_interval = 16;
+  // TrackVideo keeps up to this much of the video's first frames (MiB) as
+  // its first pass decodes them, so that its second pass need not decode
+  // them again; 0: none (every frame decoded twice).
+  double frame_cache_mb = 1024;
 };
 
 // One track the tracker followed (the object's or a distractor's), for
