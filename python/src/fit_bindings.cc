@@ -299,7 +299,7 @@ void BindFit(py::module_& m) {
       [](py::object observations, py::object free, std::optional<std::string> magnus_law,
          bool per_object, const std::string& robust, double robust_scale, int max_iterations,
          bool numeric_diff, bool verbose, py::object base_dir, bool raise_on_failure, int bootstrap,
-         unsigned bootstrap_seed, int threads) {
+         unsigned bootstrap_seed, int threads, bool polish) {
         FitSettings s;
         s.free = NameList(free, "free");
         std::vector<Observations> obs = ObservationsList(observations, base_dir);
@@ -326,6 +326,7 @@ void BindFit(py::module_& m) {
         s.bootstrap = bootstrap;
         s.bootstrap_seed = bootstrap_seed;
         s.threads = threads;
+        s.polish_nuisances = polish;
         FitPtr r = RunFit(std::move(obs), s);
         if (!r->converged && raise_on_failure) {
           throw FitFailed("the fit did not converge (" + r->termination + ")");
@@ -336,7 +337,8 @@ void BindFit(py::module_& m) {
       py::arg("per_object") = false, py::arg("robust") = "none", py::arg("robust_scale") = 2.0,
       py::arg("max_iterations") = 200, py::arg("numeric_diff") = false, py::arg("verbose") = false,
       py::arg("base_dir") = py::none(), py::arg("raise_on_failure") = true,
-      py::arg("bootstrap") = 0, py::arg("bootstrap_seed") = 1u, py::arg("threads") = 0, R"doc(
+      py::arg("bootstrap") = 0, py::arg("bootstrap_seed") = 1u, py::arg("threads") = 0,
+      py::arg("polish") = false, R"doc(
 Fits elemental coefficients (and launch nuisances) to observations, as
 `aerofit fit`.
 
@@ -349,7 +351,9 @@ instead of per element family. robust: "none", "huber" or "cauchy", with
 robust_scale in sigmas. numeric_diff: central differences instead of
 automatic ones. bootstrap: N refits to resamplings of the flights
 (sigma_bootstrap in the report, beside sigma_sandwich), drawn from
-bootstrap_seed, on `threads` threads (0: every core). Returns a FitResult. Raises FitError when the fit does not
+bootstrap_seed, on `threads` threads (0: every core). polish: the nuisance
+polish of `fit --polish` (each flight's launch nuisances refitted alone from
+several starts; the report's "polish"). Returns a FitResult. Raises FitError when the fit does not
 converge (unless raise_on_failure=False) or cannot run, InputError for bad
 input. The GIL is released while it runs.)doc");
 

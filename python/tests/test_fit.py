@@ -53,6 +53,15 @@ def test_bootstrap_equals_the_command_line(tmp_path):
         aerofit.fit(str(tmp_path / "tt.json"), free="cd", bootstrap=-1)
 
 
+def test_polish_equals_the_command_line(tmp_path):
+    cli = cli_json("fit", BALLS, "--free", "cd,cm,speed", "--polish", "--out", "fit.json",
+                   cwd=tmp_path)
+    r = aerofit.fit(str(BALLS), free="cd,cm,speed", polish=True)
+    assert without_times(r.to_dict()) == without_times(cli)
+    assert len(cli["polish"]["rounds"]) >= 1
+    assert "polish" not in aerofit.fit(str(BALLS), free="cd,cm,speed").to_dict()
+
+
 def test_robust_per_object_law_and_priors_equal_the_command_line(tmp_path, monkeypatch):
     drops = aerofit.import_tracker(REAL_LAYOUT / "tracker")
     (tmp_path / "drops.json").write_text(json.dumps(drops))
