@@ -73,8 +73,10 @@ fi
 # the same plan and Monte Carlo code), the help's `reproduce` example (the
 # same command as ReproduceCli.RunsThePaperCases...) and the command-line
 # comparison of the lumped and element discs (its fits and refusals run in
-# LumpedFit.* and LumpedDisc.*).
-asan_skip='^(ReadmeGuide\.EveryCommandRunsInOrder$|PackageConsumer$|VideoCommand\.UncalibratedPhoneClip|VideoCommand\.KnownCamera|SigmaCheckTest\.RenderedMp4|SandwichCovariance\.AgreesWith|SandwichCovariance\.FollowsA|PlanMonteCarlo\.FrisbeeTwoCameras$|Subcommands/HelpExample\.WorksAsWritten/reproduce|FitCli\.TheLumpedDiscBesideTheElementModel$|LawFit\.RecoversASaturatingMagnusLawAndADragCrisis$|LawComparison\.ChoosesTheTrueLaws|SandwichCovariance\.RobustIntervalsCover)'
+# LumpedFit.* and LumpedDisc.*), and the nuisance polish's check against six
+# whole pooled fits (its polish, turned starts and report run in
+# NuisancePolish.TheFitNoLongerDependsOnTheCoefficientsStart).
+asan_skip='^(ReadmeGuide\.EveryCommandRunsInOrder$|PackageConsumer$|VideoCommand\.UncalibratedPhoneClip|VideoCommand\.KnownCamera|SigmaCheckTest\.RenderedMp4|SandwichCovariance\.AgreesWith|SandwichCovariance\.FollowsA|PlanMonteCarlo\.FrisbeeTwoCameras$|Subcommands/HelpExample\.WorksAsWritten/reproduce|FitCli\.TheLumpedDiscBesideTheElementModel$|LawFit\.RecoversASaturatingMagnusLawAndADragCrisis$|LawComparison\.ChoosesTheTrueLaws|SandwichCovariance\.RobustIntervalsCover|NuisancePolish\.AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMinimum$)'
 CXX=clang++ LDFLAGS="-fsanitize=address,undefined" \
   AEROFIT_MONTE_CARLO_FITS=60 AEROFIT_SOAK_RUNS=60 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -E "$asan_skip"
