@@ -51,9 +51,9 @@ TEST(VideoCommand, UncalibratedPhoneClipGivesCdAndTheCamera) {
   std::printf("[ video    ] uncalibrated: cd %.4f +- %.4f (truth 0.12), chi2_red %.2f\n", cd, sigma,
               fit["model"]["chi2_reduced"].get<double>());
   // One deterministic clip: 2 sigma holds for 95% of clips, and this one
-  // falls at 2.3 sigma (cd 0.1086 +- 0.0050). Coverage is what is checked,
+  // falls at 2.5 sigma (cd 0.1077 +- 0.0050). Coverage is what is checked,
   // over 40 rendered and tracked phone clips (tools/scripts/
-  // rendered_coverage.py: 38 of 40) and over synthetic ones
+  // rendered_coverage.py: 37 of 40) and over synthetic ones
   // (ClipFit.FortyClipsCoverTheTruth); here 3 sigma.
   EXPECT_LT(std::abs(cd - 0.12), 3 * sigma);
   EXPECT_GT(sigma, 0.0);
