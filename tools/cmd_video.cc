@@ -34,6 +34,7 @@ struct VideoCommandOptions {
   double diameter = 0.0, mass = 0.0, fps = 0.0, focal = 0.0, hfov = 65.0, rho = 1.2;
   bool diameter_given = false, mass_given = false, fps_given = false, focal_given = false;
   std::string ball, frames, camera, colour, seed;
+  std::string window = "on";
   std::string out = "-", plot, track_out;
   bool free_g = false, free_cm = false, no_cm = false, free_plane = false;
   SceneFactOptions facts;
@@ -116,6 +117,9 @@ int RunVideo(const VideoCommandOptions& o) {
   if (!(o.hfov > 1 && o.hfov < 179)) throw InputError("--hfov: degrees, between 1 and 179");
   if (!(o.rho > 0)) throw InputError("--rho: the air density must be positive");
   if (o.free_cm && o.no_cm) throw InputError("--free-cm and --no-cm exclude each other");
+  if (o.window != "on" && o.window != "off") {
+    throw InputError("--window '" + o.window + "': expected on or off");
+  }
   if (!o.frames.empty()) co.frames = ParseFrameRange(o.frames, "--frames");
   if (o.focal_given) co.focal_px = o.focal;
   if (!o.camera.empty()) co.camera = LoadCamera(o.camera);
@@ -141,6 +145,7 @@ int RunVideo(const VideoCommandOptions& o) {
     if (!o.seed.empty()) to.seed = ParseSeedRegion(o.seed);
     if (!o.colour.empty()) to.detector.colour = ColourModel::Parse(o.colour);
     to.frames = co.frames;  // track only those (exit 2 outside the clip)
+    to.window = o.window == "on";
     ProgressBar bar("track");
     try {
       track = TrackVideo(source.get(), to, [&](int d, int n) { bar.Update(d, n); });
@@ -212,6 +217,7 @@ const bool registered = RegisterCommand(
        AddSceneFactOptions(sub, &o->facts);
        sub->add_option("--colour,--color", o->colour, "The ball's colour (see aerofit track)");
        sub->add_option("--seed", o->seed, "x,y,w,h: the region of the first detection");
+       sub->add_option("--window", o->window, "on|off: the tracker's search windows (see track)");
        sub->add_option("--out", o->out, "Fit result JSON (aerofit.fit/1 with \"clip\"; - stdout)");
        sub->add_option("--plot", o->plot, "PNG: a frame with the path, and the residuals");
        sub->add_option("--track-out", o->track_out, "Also write the track (aerofit.track/1)");

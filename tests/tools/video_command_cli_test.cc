@@ -110,6 +110,7 @@ TEST(VideoCommand, BadInputExitsTwoNamingTheArgument) {
       {"lob.mp4 --ball basketball --plane-points 1,2,300,4,-1", "--plane-points"},
       {"lob.mp4 --ball basketball --plane-points 1,2,300,x,1", "--plane-points"},
       {"lob.mp4 --ball basketball --vertical 1,2,3,400 --click-sigma 0", "--click-sigma"},
+      {"lob.mp4 --ball basketball --window maybe", "--window"},
   };
   for (const Case& c : cases) {
     const RunResult r = RunAerofit("video " + c.args + " --out bad.json", dir);
@@ -159,6 +160,24 @@ TEST(VideoCommand, AnArcTooShortToDetermineCdExitsOne) {
 
 // The camera part alone: a camera file with its covariance, which the
 // fit then reads back as a known camera.
+// --window off reaches the tracker: the video command's track is the track
+// command's with the same flag (the windows themselves: TrackerTest and
+// RenderTrackTest).
+TEST(VideoCommand, WindowOffTracksAsTheTrackCommandDoes) {
+  const std::string dir = RenderLob("video-window");
+  RunResult r = RunAerofit("track lob.mp4 --window off --out track_off.json", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = RunAerofit(
+      "video lob.mp4 --ball basketball --no-cm --window off --track-out video_off.json --out "
+      "fit.json",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json a = nlohmann::json::parse(ReadText(dir + "/track_off.json"));
+  const nlohmann::json b = nlohmann::json::parse(ReadText(dir + "/video_off.json"));
+  ASSERT_TRUE(a.contains("frames"));
+  EXPECT_EQ(a["frames"], b["frames"]);
+}
+
 TEST(VideoCommand, CalibrateFromTheBallsFlight) {
   const std::string dir = RenderLob("video-calibrate");
   RunResult r = RunAerofit("track lob.mp4 --out track.json", dir);
