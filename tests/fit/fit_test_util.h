@@ -142,6 +142,18 @@ inline const FitParameter* ParameterOf(const FitResult& r, const std::string& na
   return nullptr;
 }
 
+// A tennis-like ball under the linear Magnus law (so that |w| and its axis
+// both move the flight), spinning mostly across its flight.
+inline Scenario SpinningBall(const Eigen::Vector3d& spin, double speed, double pitch_deg,
+                             double heading_deg) {
+  Scenario s = ScenarioOf(BallJson("linear", 0.2));
+  s.launch.speed = speed;
+  s.launch.pitch = pitch_deg * kDeg;
+  s.launch.heading = heading_deg * kDeg;
+  s.launch.spin = spin;
+  return s;
+}
+
 inline double RelativeError(double estimate, double truth) {
   return std::abs(estimate - truth) / std::abs(truth);
 }

@@ -25,26 +25,13 @@
 namespace aerofit {
 namespace {
 
-using fittest::BallJson;
 using fittest::FlightOf;
 using fittest::FrameTimes;
 using fittest::kDeg;
 using fittest::ObservationsOf;
 using fittest::ParameterOf;
 using fittest::PointsOf;
-using fittest::ScenarioOf;
-
-// A tennis-like ball under the linear Magnus law (its force grows with |w|,
-// so the spin's size and axis both move the flight).
-Scenario SpinningBall(const Eigen::Vector3d& spin, double speed, double pitch_deg,
-                      double heading_deg) {
-  Scenario s = ScenarioOf(BallJson("linear", 0.2));
-  s.launch.speed = speed;
-  s.launch.pitch = pitch_deg * kDeg;
-  s.launch.heading = heading_deg * kDeg;
-  s.launch.spin = spin;
-  return s;
-}
+using fittest::SpinningBall;
 
 SpinPrior PriorAt(const Eigen::Vector3d& w) {
   SpinPrior p;

@@ -23,13 +23,12 @@
 namespace aerofit {
 namespace {
 
-using fittest::BallJson;
 using fittest::FlightOf;
 using fittest::FrameTimes;
 using fittest::kDeg;
 using fittest::ObservationsOf;
 using fittest::PointsOf;
-using fittest::ScenarioOf;
+using fittest::SpinningBall;
 
 SpinPrior Prior(const Eigen::Vector3d& w, double rel, double angle_deg, double gyro_deg) {
   SpinPrior p;
@@ -190,18 +189,6 @@ TEST(SpinPriorResidual, JetsAgreeWithCentralDifferences) {
 }
 
 // --- In a fit ----------------------------------------------------------
-
-// A tennis-like ball under the linear Magnus law (so that |w| and its axis
-// both move the flight), spinning mostly across its flight.
-Scenario SpinningBall(const Eigen::Vector3d& spin, double speed, double pitch_deg,
-                      double heading_deg) {
-  Scenario s = ScenarioOf(BallJson("linear", 0.2));
-  s.launch.speed = speed;
-  s.launch.pitch = pitch_deg * kDeg;
-  s.launch.heading = heading_deg * kDeg;
-  s.launch.spin = spin;
-  return s;
-}
 
 struct SpinCase {
   Eigen::Vector3d truth, measured;
