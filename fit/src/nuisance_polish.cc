@@ -2,7 +2,6 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -21,14 +20,13 @@ namespace {
 // nuisances (the pooled solve's own rounding).
 constexpr double kFlightChi2Tolerance = 1e-3;
 
-// 2 x the cost of flight k's residual blocks (observations and priors) at
+// 2 x the cost of a flight's residual blocks (observations and priors) at
 // the problem's current values; infinite when an evaluation fails.
-double FlightChi2(FitProblem* problem, int k) {
+double FlightChi2(FitProblem* problem, const std::vector<ceres::ResidualBlockId>& blocks) {
   double sum = 0.0;
-  for (const ResidualBlock& r : problem->residual_blocks()) {
-    if (r.flight != k) continue;
+  for (ceres::ResidualBlockId id : blocks) {
     double cost = 0.0;
-    if (!problem->problem().EvaluateResidualBlock(r.id, true, &cost, nullptr, nullptr) ||
+    if (!problem->problem().EvaluateResidualBlock(id, true, &cost, nullptr, nullptr) ||
         !std::isfinite(cost)) {
       return std::numeric_limits<double>::infinity();
     }
@@ -167,6 +165,10 @@ PolishRound PolishNuisances(FitProblem* problem, const FitSettings& settings, in
 
   // Each candidate judged in the pooled problem itself (its robust weights,
   // its priors), one flight at a time: only that flight's blocks change.
+  std::vector<std::vector<ceres::ResidualBlockId>> blocks_of(n);
+  for (const ResidualBlock& r : problem->residual_blocks()) {
+    if (r.flight >= 0) blocks_of[r.flight].push_back(r.id);
+  }
   for (int k = 0; k < n; ++k) {
     const FlightPolish& f = fits[k];
     if (!f.has_free) continue;
@@ -175,13 +177,13 @@ PolishRound PolishNuisances(FitProblem* problem, const FitSettings& settings, in
     round.simulations += f.simulations;
     ParameterBlock& launch = problem->launch(k);
     const std::vector<double> pooled = launch.value;
-    double best = FlightChi2(problem, k);
+    double best = FlightChi2(problem, blocks_of[k]);
     int best_start = -1;
     std::vector<double> best_value = pooled;
     for (std::size_t s = 0; s < f.fitted.size(); ++s) {
       if (!f.fitted[s]) continue;
       std::copy(f.fitted[s]->begin(), f.fitted[s]->end(), launch.value.begin());
-      const double chi2 = FlightChi2(problem, k);
+      const double chi2 = FlightChi2(problem, blocks_of[k]);
       if (chi2 < best - kFlightChi2Tolerance) {
         best = chi2;
         best_start = static_cast<int>(f.start_of[s]);
