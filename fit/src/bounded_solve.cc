@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "aerofit/fit/fit_problem.h"
 #include "aerofit/fit/launch_parameters.h"
@@ -11,14 +12,21 @@ namespace aerofit {
 namespace {
 
 constexpr double kAtBound = 1e-12;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
 ceres::CallbackReturnType NegligibleProgressCallback::operator()(
     const ceres::IterationSummary& it) {
-  if (it.iteration == 0 || !it.step_is_successful) return ceres::SOLVER_CONTINUE;
-  const bool small = it.cost > 1.0 && it.cost_change >= 0.0 && it.cost_change < kCostChange &&
-                     it.relative_decrease > 0.25;
+  if (it.iteration == 0 || !it.step_is_valid) return ceres::SOLVER_CONTINUE;
+  // What the model predicted the step would gain (relative_decrease is the
+  // actual gain over the predicted one), accepted or not.
+  const double predicted =
+      it.relative_decrease != 0.0 ? it.cost_change / it.relative_decrease : kInfinity;
+  const bool small_gain = it.step_is_successful && it.cost_change >= 0.0 &&
+                          it.cost_change < kCostChange && it.relative_decrease > 0.25;
+  const bool small_prediction = predicted >= 0.0 && predicted < kCostChange;
+  const bool small = it.cost > 1.0 && (small_gain || small_prediction);
   small_steps_ = small ? small_steps_ + 1 : 0;
   return small_steps_ >= 2 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
 }
@@ -40,6 +48,14 @@ BoundedSolver::BoundedSolver(FitProblem* problem, const FitSettings& settings)
   // they save, and its sums keep the same order from run to run.
   options_.num_threads = large_ ? (settings.threads > 0 ? settings.threads : DefaultThreads()) : 1;
   options_.max_num_line_search_step_size_iterations = 0;
+  // Gauss-Newton steps from the first iteration: with Jacobi scaling a
+  // radius of 1e8 damps every direction by 1e-8 of its own curvature.
+  // Ceres' default (1e4) damped the weakest directions of a disc's fit
+  // (condition ~2500) so much that it took some 10 iterations, each a flight
+  // with Jets, for the radius to grow out of the way (docs/PERFORMANCE.md,
+  // "The fits"). A step that fails halves the radius, and costs one
+  // evaluation without Jets.
+  options_.initial_trust_region_radius = kInitialTrustRegionRadius;
   options_.minimizer_progress_to_stdout = settings.verbose;
   options_.update_state_every_iteration = true;
   options_.callbacks = {&bound_hit_, &negligible_};

@@ -82,15 +82,15 @@ FitResult Fit(const Observations& o, bool polish) {
   return FitObservations({o}, s);
 }
 
-// Flight 1's measured axis 150 degrees from the truth: started there, the
-// pooled solve stops in a minimum about 119 degrees from it. The polish's
+// Flight 1's measured axis 110 degrees from the truth: started there, the
+// pooled solve stops in a minimum other than the best. The polish's
 // starts with the axis turned find a lower one, at least as low as the
 // best of six whole pooled fits started from each turned axis (the brute
 // force the polish replaces). A reversed given spin with a right prior
 // needs no polish: the prior's gradient turns it back (checked while
 // writing this test).
 TEST(NuisancePolish, AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMinimum) {
-  const Observations o = Flights(150.0);
+  const Observations o = Flights(110.0);
   const FitResult stuck = Fit(o, false);
   const FitResult polished = Fit(o, true);
   ASSERT_TRUE(stuck.converged && polished.converged);
@@ -105,8 +105,10 @@ TEST(NuisancePolish, AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMini
     const FitResult r = Fit(started, false);
     if (r.converged) best = std::min(best, r.chi2);
   }
-  // The case the polish is for (measured when the test was written:
-  // 7 529 from the measured axis, 7 060 polished).
+  // The case the polish is for (measured with the solver's first trust
+  // region at 1e8, bounded_solve.h: 4 824 from the measured axis, 4 633
+  // polished from a turned start; with Ceres' 1e4 the solver also stayed
+  // stuck at 150 degrees, the case this test used before).
   ASSERT_GT(stuck.chi2, best + 100.0) << "the measured start found the best minimum by itself";
   EXPECT_LT(polished.chi2, best + kPolishChi2Tolerance);
   ASSERT_FALSE(polished.polish.empty());
@@ -132,10 +134,11 @@ TEST(NuisancePolish, AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMini
 }
 
 // Two starts of the coefficients that leave the nuisances in different
-// minima (cm from 0.02: chi2 7 060; from 0.1: 7 529, as measured when the
-// test was written) end, polished, at the same fit.
+// minima (flight 1's axis 135 degrees off; cm from 0.02: chi2 6 230; from
+// 0.1: 6 424, as measured with the solver's first trust region at 1e8) end,
+// polished, at the same fit.
 TEST(NuisancePolish, TheFitNoLongerDependsOnTheCoefficientsStart) {
-  Observations a = Flights(150.0), b = a;
+  Observations a = Flights(135.0), b = a;
   for (FlightObservations& f : a.flights) f.scenario.coefficients.cm = 0.02;
   for (FlightObservations& f : b.flights) f.scenario.coefficients.cm = 0.1;
   const FitResult ua = Fit(a, false), ub = Fit(b, false);
@@ -144,11 +147,14 @@ TEST(NuisancePolish, TheFitNoLongerDependsOnTheCoefficientsStart) {
   const FitResult pa = Fit(a, true), pb = Fit(b, true);
   ASSERT_TRUE(pa.converged && pb.converged);
   EXPECT_NEAR(pa.chi2, pb.chi2, kPolishChi2Tolerance);
+  // Within the solver's resolution: it stops once two steps are each worth
+  // less than 0.02 in chi2, about 0.14 sigma (bounded_solve.h; measured
+  // 0.08 sigma in cm).
   for (const char* name : {"surface.cd", "surface.cm"}) {
     const FitParameter* x = ParameterOf(pa, name);
     const FitParameter* y = ParameterOf(pb, name);
     ASSERT_TRUE(x && y);
-    EXPECT_NEAR(x->value, y->value, 0.05 * x->sigma) << name;
+    EXPECT_NEAR(x->value, y->value, 0.15 * x->sigma) << name;
   }
 }
 

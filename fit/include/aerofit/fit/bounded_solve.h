@@ -44,11 +44,16 @@ class BoundHitCallback : public ceres::IterationCallback {
 };
 
 // Ends a solve (with success) once progress is statistically negligible:
-// two successive accepted steps, each predicted fairly by the model (ratio >
-// 0.25), each lowering chi2 by less than 0.02, so the estimates move by
-// about 0.1 sigma or less per step. Ceres' own tests are relative to the cost
-// and the parameters; on noisy data (chi2 of order the number of residuals)
-// they keep the solver chasing changes far below the noise (and with the
+// two successive steps each worth less than 0.02 in chi2, so the estimates
+// move by about 0.1 sigma or less per step. A step is worth that little when
+// it was accepted, predicted fairly by the model (ratio > 0.25) and lowered
+// chi2 by less than 0.02; or when the model itself predicted less than 0.02,
+// whether the step was accepted or not: near the minimum of a disc's fit
+// the cost is rough at the 1e-3 level (the cells' lift sign), the ratios of
+// such steps are noise, and the solver took another 5-15 flights with Jets
+// to find two fair ones. Ceres' own tests are relative to the cost and the
+// parameters; on noisy data (chi2 of order the number of residuals) they
+// keep the solver chasing changes far below the noise (and with the
 // centroid lift sign, chi2 itself is rough by 0.01-0.05 on a spinning disc;
 // docs/MODEL_NOTES.md). Only when cost > 1: noise-free data (cost -> 0)
 // still converge to Ceres' tolerances.
@@ -61,6 +66,9 @@ class NegligibleProgressCallback : public ceres::IterationCallback {
  private:
   int small_steps_ = 0;
 };
+
+// The solver's first trust-region radius (bounded_solve.cc).
+constexpr double kInitialTrustRegionRadius = 1e8;
 
 class BoundedSolver {
  public:
