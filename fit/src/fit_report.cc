@@ -403,6 +403,18 @@ std::string FitSummary(const FitResult& r) {
     }
     s << "\n";
   }
+  // Spins free within their priors have more than one minimum of their
+  // axis, and the pooled solve keeps the one its path found
+  // (nuisance_polish.h); say so when the polish was not run.
+  const auto spins_free =
+      std::count_if(r.flight_residuals.begin(), r.flight_residuals.end(),
+                    [](const FlightFitResiduals& f) { return f.has_spin_prior; });
+  if (spins_free > 0 && r.polish.empty()) {
+    s << "  note: " << spins_free
+      << " flight(s) have the spin free within a spin_prior and were not polished: the solve "
+         "can stop in a local minimum of a spin axis; --polish refits each flight's launch from "
+         "several starts\n";
+  }
   for (const StaticCurveFit& c : r.static_curves) {
     for (const std::string& line : c.findings) s << "  static " << c.flight << ": " << line << "\n";
   }

@@ -130,6 +130,11 @@ TEST(NuisancePolish, AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMini
   EXPECT_EQ(j[0].at("moved_from").at("turned_spin").get<int>(),
             first.moved_from[static_cast<int>(PolishStart::kTurnedSpin)]);
   EXPECT_NE(FitSummary(polished).find("nuisance polish"), std::string::npos);
+  // Unpolished, the summary says the polish exists; polished, it does not.
+  EXPECT_NE(FitSummary(stuck).find("4 flight(s) have the spin free within a spin_prior and were "
+                                   "not polished"),
+            std::string::npos);
+  EXPECT_EQ(FitSummary(polished).find("not polished"), std::string::npos);
   EXPECT_FALSE(stuck.report.contains("polish"));
 }
 
