@@ -82,7 +82,7 @@ FitResult Fit(const Observations& o, bool polish) {
   return FitObservations({o}, s);
 }
 
-// Flight 1's measured axis 110 degrees from the truth: started there, the
+// Flight 1's measured axis 165 degrees from the truth: started there, the
 // pooled solve stops in a minimum other than the best. The polish's
 // starts with the axis turned find a lower one, at least as low as the
 // best of six whole pooled fits started from each turned axis (the brute
@@ -90,7 +90,7 @@ FitResult Fit(const Observations& o, bool polish) {
 // needs no polish: the prior's gradient turns it back (checked while
 // writing this test).
 TEST(NuisancePolish, AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMinimum) {
-  const Observations o = Flights(110.0);
+  const Observations o = Flights(165.0);
   const FitResult stuck = Fit(o, false);
   const FitResult polished = Fit(o, true);
   ASSERT_TRUE(stuck.converged && polished.converged);
@@ -106,16 +106,19 @@ TEST(NuisancePolish, AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMini
     if (r.converged) best = std::min(best, r.chi2);
   }
   // The case the polish is for (measured with the solver's first trust
-  // region at 1e8, bounded_solve.h: 4 824 from the measured axis, 4 633
-  // polished from a turned start; with Ceres' 1e4 the solver also stayed
-  // stuck at 150 degrees, the case this test used before).
+  // region at 1e8, bounded_solve.h, and the tilt-vector prior: 3 656 from
+  // the measured axis, 3 286 polished; the stuck cases of the old solver
+  // and prior, 150 and 110 degrees, the solver now leaves by itself).
   ASSERT_GT(stuck.chi2, best + 100.0) << "the measured start found the best minimum by itself";
   EXPECT_LT(polished.chi2, best + kPolishChi2Tolerance);
   ASSERT_FALSE(polished.polish.empty());
   const PolishRound& first = polished.polish.front();
   EXPECT_EQ(first.flights, 4);
   EXPECT_GE(first.moved, 1);
-  EXPECT_GE(first.moved_from[static_cast<int>(PolishStart::kTurnedSpin)], 1);
+  // Found from a start other than where the pooled solve stopped (here the
+  // measured spin with the pooled nuisances; when the test was written with
+  // the old prior, a turned axis).
+  EXPECT_LT(first.moved_from[static_cast<int>(PolishStart::kPooled)], first.moved);
   EXPECT_LT(first.chi2_polished, first.chi2_before - 100.0);
   EXPECT_LE(first.chi2_solved, first.chi2_polished + 1e-6);
   // It stopped because its last round gained nothing, or ran out of rounds.
@@ -139,11 +142,11 @@ TEST(NuisancePolish, AFlightWhoseDataDisagreeWithItsMeasuredAxisFindsItsBestMini
 }
 
 // Two starts of the coefficients that leave the nuisances in different
-// minima (flight 1's axis 135 degrees off; cm from 0.02: chi2 6 230; from
-// 0.1: 6 424, as measured with the solver's first trust region at 1e8) end,
-// polished, at the same fit.
+// minima (flight 1's axis 150 degrees off; cm from 0.02: chi2 3 431; from
+// 0.1: 3 217, as measured with the solver's first trust region at 1e8 and
+// the tilt-vector prior) end, polished, at the same fit.
 TEST(NuisancePolish, TheFitNoLongerDependsOnTheCoefficientsStart) {
-  Observations a = Flights(135.0), b = a;
+  Observations a = Flights(150.0), b = a;
   for (FlightObservations& f : a.flights) f.scenario.coefficients.cm = 0.02;
   for (FlightObservations& f : b.flights) f.scenario.coefficients.cm = 0.1;
   const FitResult ua = Fit(a, false), ub = Fit(b, false);

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -56,6 +57,7 @@ std::array<double, 3> Residuals(const SpinPriorResidual& f, const Eigen::Vector3
 // e_t = u x e_g = z.
 const Eigen::Vector3d kMeasured(0.0, -150.0, 0.0);
 const Eigen::Vector3d kVelocity(1.0, 0.0, 0.0);
+constexpr double kPi = std::numbers::pi;
 
 TEST(SpinPriorResidual, FrameFollowsTheMeasuredAxisAndTheFlight) {
   const SpinPrior p = Prior(kMeasured, 0.05, 5.0, 30.0);
@@ -134,6 +136,33 @@ TEST(SpinPriorResidual, IsotropicWhenTheFlightIsAlongTheAxis) {
   EXPECT_TRUE(MakeSpinPriorFrame(p, -kMeasured).isotropic);
 }
 
+// The tilt residuals are the tilt as a vector: for any direction and any
+// angle to 180 degrees, r1^2 s_angle^2 + r2^2 s_gyro^2 is the angle between
+// the axes squared, and (r1 s_angle, r2 s_gyro) points the way the axis
+// tilted; the magnitude residual does not see the tilt.
+TEST(SpinPriorResidual, TheTiltIsTheAngleBetweenTheAxesInItsDirectionTo180Degrees) {
+  const SpinPrior p = Prior(kMeasured, 0.05, 5.0, 30.0);
+  const SpinPriorFrame frame = MakeSpinPriorFrame(p, kVelocity);
+  const SpinPriorResidual f(p, frame);
+  for (const double b_deg : {10.0, 60.0, 89.9, 90.0, 90.1, 135.0, 179.0}) {
+    for (const double phi : {0.0, 0.4, 1.5, 2.5, 4.0, 5.5}) {
+      // The axis tilted by b towards cos(phi) e_t + sin(phi) e_g.
+      const Eigen::Vector3d towards = std::cos(phi) * frame.e_t + std::sin(phi) * frame.e_g;
+      const Eigen::Vector3d w = Eigen::AngleAxisd(b_deg * kDeg, frame.u.cross(towards)) * kMeasured;
+      const std::array<double, 3> r = Residuals(f, w);
+      const double across = r[1] * 5.0 * kDeg, gyro = r[2] * 30.0 * kDeg;
+      EXPECT_NEAR(std::hypot(across, gyro), b_deg * kDeg, 1e-12) << b_deg << " " << phi;
+      EXPECT_NEAR(across, b_deg * kDeg * std::cos(phi), 1e-12) << b_deg << " " << phi;
+      EXPECT_NEAR(gyro, b_deg * kDeg * std::sin(phi), 1e-12) << b_deg << " " << phi;
+      EXPECT_NEAR(r[0], 0.0, 1e-12);
+    }
+  }
+  // The reversed axis: pi across (no direction to tilt in).
+  const std::array<double, 3> r = Residuals(f, -kMeasured);
+  EXPECT_NEAR(r[1] * 5.0 * kDeg, kPi, 1e-12);
+  EXPECT_EQ(r[2], 0.0);
+}
+
 // Jets against central differences at generic spins, through the cost
 // function the fit uses (MakeCostFunction, the launch block).
 TEST(SpinPriorResidual, JetsAgreeWithCentralDifferences) {
@@ -141,9 +170,21 @@ TEST(SpinPriorResidual, JetsAgreeWithCentralDifferences) {
   const SpinPriorFrame frame = MakeSpinPriorFrame(p, Eigen::Vector3d(0.3, 0.9, 0.2));
   std::unique_ptr<ceres::CostFunction> cost(MakeCostFunction<SpinPriorResidual, kLaunchBlockSize>(
       new SpinPriorResidual(p, frame), 3, Differentiation::kAutomatic));
+  // An axis perpendicular to the measured spin: turning about it tilts
+  // the spin by the angle turned.
+  const Eigen::Vector3d kTiltAxis =
+      Eigen::Vector3d(20.0, -180.0, 90.0).cross(Eigen::Vector3d(0.6, 0.0, 0.8)).normalized();
   for (const Eigen::Vector3d& w :
        {Eigen::Vector3d(20.0, -180.0, 90.0), Eigen::Vector3d(35.0, -170.0, 70.0),
-        Eigen::Vector3d(-10.0, -120.0, 140.0), Eigen::Vector3d(0.5, -0.3, 0.2)}) {
+        Eigen::Vector3d(-10.0, -120.0, 140.0), Eigen::Vector3d(0.5, -0.3, 0.2),
+        // Tilted by 90 degrees (w . u = 0, where the projection angles of
+        // before stop 26 were singular), by 135 and by 179.
+        Eigen::Vector3d(Eigen::AngleAxisd(kPi / 2, kTiltAxis) *
+                        Eigen::Vector3d(20.0, -180.0, 90.0)),
+        Eigen::Vector3d(Eigen::AngleAxisd(0.75 * kPi, kTiltAxis) *
+                        Eigen::Vector3d(20.0, -180.0, 90.0)),
+        Eigen::Vector3d(Eigen::AngleAxisd(179.0 * kDeg, kTiltAxis) *
+                        Eigen::Vector3d(20.0, -180.0, 90.0))}) {
     std::array<double, kLaunchBlockSize> block{};
     block[kSpinX] = w.x();
     block[kSpinY] = w.y();

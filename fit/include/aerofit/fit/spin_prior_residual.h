@@ -2,11 +2,18 @@
 // launch block's spin (indices kSpinX..kSpinZ, rad/s, the scenario's spin
 // frame). Three residuals (MODEL.md, priors and nuisances):
 //   r0 = (|w| - |w_m|) / (s_rel |w_m|)          the magnitude
-//   r1 = atan2(w . e_t, w . u) / s_angle        the axis, across the flight
-//   r2 = atan2(w . e_g, w . u) / s_gyro         the axis, towards the flight
+//   r1 = theta (t . e_t) / s_angle               the axis, across the flight
+//   r2 = theta (t . e_g) / s_gyro                the axis, towards the flight
 // with u = w_m / |w_m|, e_g the unit part of the nominal launch velocity
 // direction perpendicular to u (tilting the axis towards it adds gyro spin:
-// the spin efficiency), e_t = u x e_g. When the velocity is along u there is
+// the spin efficiency), e_t = u x e_g; theta in [0, pi] the angle between w
+// and u, and t the unit direction of w's part perpendicular to u: the axis's
+// tilt as a vector (the sphere's logarithm at u), smooth everywhere but at
+// the reversed axis. (Until stop 26 r1, r2 were atan2(w . e_t, w . u) and
+// atan2(w . e_g, w . u): the same to first order, but both saturate at
+// pi/2 on the circle 90 degrees from u, where their derivatives vanish or
+// diverge; Gauss-Newton steps parked SpinDOE flights there, at 90.0000
+// degrees with a singular Jacobian.) When the velocity is along u there is
 // no gyro direction: any perpendicular pair, both with s_angle.
 // Parameter block: the launch block.
 #ifndef AEROFIT_FIT_SPIN_PRIOR_RESIDUAL_H_
@@ -16,6 +23,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <numbers>
 
 #include "aerofit/core/scalar.h"
 #include "aerofit/core/scenario.h"
@@ -60,8 +68,10 @@ class SpinPriorResidual {
     const T gyro = w.dot(CastVec<T>(frame_.e_g));
     const T across = w.dot(CastVec<T>(frame_.e_t));
     residual[0] = (SafeNorm(w) - T(frame_.magnitude)) / T(prior_.relative_sigma * frame_.magnitude);
-    residual[1] = SafeAtan2(across, along) / T(prior_.angle_sigma);
-    residual[2] = SafeAtan2(gyro, along) / T(frame_.gyro_sigma);
+    T tilt_across, tilt_gyro;
+    Tilt(along, gyro, across, &tilt_across, &tilt_gyro);
+    residual[1] = tilt_across / T(prior_.angle_sigma);
+    residual[2] = tilt_gyro / T(frame_.gyro_sigma);
     return true;
   }
 
@@ -79,13 +89,33 @@ class SpinPriorResidual {
   }
 
  private:
-  // atan2 whose derivative stays finite at (0, 0) (a Jet's is 0/0 there):
-  // the angle of a spin too small to have an axis is taken as 0.
+  // The tilt theta t (above) in components across and towards the flight:
+  // (across, gyro) theta / p, with p = |(gyro, across)| the part of w
+  // perpendicular to u and theta = atan2(p, along). Near the axis (p below
+  // 1e-6 of |along|) theta / p is taken as its limit 1 / along (the same to
+  // 1e-12), which keeps a Jet's derivative finite where p's is not. The
+  // reversed axis has no direction of tilt: there the tilt is pi across
+  // (a constant; the data move the spin off it). A spin too small to have an
+  // axis has no tilt.
   template <typename T>
-  static T SafeAtan2(const T& y, const T& x) {
+  static void Tilt(const T& along, const T& gyro, const T& across, T* tilt_across, T* tilt_gyro) {
     using std::atan2;
-    if (ValueOf(x) * ValueOf(x) + ValueOf(y) * ValueOf(y) <= 1e-24) return T(0.0);
-    return atan2(y, x);
+    using std::sqrt;
+    const double a = ValueOf(along),
+                 p2 = ValueOf(gyro) * ValueOf(gyro) + ValueOf(across) * ValueOf(across);
+    if (a * a + p2 <= 1e-24) {
+      *tilt_across = T(0.0);
+      *tilt_gyro = T(0.0);
+    } else if (p2 <= 1e-12 * a * a && a < 0.0) {
+      *tilt_across = T(std::numbers::pi);
+      *tilt_gyro = T(0.0);
+    } else {
+      const T scale = p2 <= 1e-12 * a * a ? T(1.0) / along
+                                          : atan2(sqrt(gyro * gyro + across * across), along) /
+                                                sqrt(gyro * gyro + across * across);
+      *tilt_across = across * scale;
+      *tilt_gyro = gyro * scale;
+    }
   }
 
   SpinPrior prior_;
