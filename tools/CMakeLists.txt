@@ -23,46 +23,110 @@ if(NOT TARGET aerofit_vision)
   set(video_command_sources)
 endif()
 
-# Start-up (docs/ARCHITECTURE.md, "The program and its start-up"): OpenCV's
-# video and image modules pull in some 220 shared libraries (FFmpeg,
-# GStreamer, GDAL...), whose loading took 0.2-0.3 s of every run. So the
-# program is two: `aerofit`, every command but the video ones, which links
-# none of them; and `aerofit-video`, every command, which `aerofit` executes
-# in its own place (same arguments) when the subcommand is a video one or
-# unknown, and for the list of all subcommands (aerofit --help). The
-# commands both have are compiled once.
-# Each program compiles support/observation_files.cc itself: with vision's
-# reader of OpenCV camera files (aerofit-video), without OpenCV (aerofit).
-set(observation_files ${CMAKE_CURRENT_SOURCE_DIR}/support/observation_files.cc)
-list(REMOVE_ITEM support_sources ${observation_files})
-add_library(aerofit_commands OBJECT ${command_sources} ${support_sources})
-target_include_directories(aerofit_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aerofit_commands PUBLIC aerofit::core aerofit::camera aerofit::fit
-                                              CLI11::CLI11 PkgConfig::PLPLOT aerofit_options)
+# Start-up (docs/ARCHITECTURE.md, "The program and its start-up"): a
+# process's start is mostly the loading of its shared libraries. OpenCV's
+# video and image modules pull in some 220 (FFmpeg, GStreamer, GDAL...), a
+# quarter of a second; Ceres some 17 (glog, SuiteSparse, LAPACK, ATLAS,
+# gfortran...), about 9 ms; PLplot some 11, about 5 ms. So the program is
+# three, each a superset of the one before, and each executes the next in its
+# own place (same arguments) for a subcommand it has not:
+#   aerofit        simulate, static, import, --version, --help: neither
+#                  Ceres nor OpenCV;
+#   aerofit-fit    and the commands that fit (reproduce, fit, compare, plan,
+#                  invariance): Ceres;
+#   aerofit-video  and the video ones (track, video, render, calibrate):
+#                  Ceres and all of OpenCV.
+# None links PLplot: the figures are drawn by the module aerofit-plot.so
+# (support/plot.cc), which support/plot_module.cc loads at the first figure.
+# Subcommand names follow their files (cmd_NAME.cc); the commands of
+# `aerofit` are listed here, the video ones are those that include a vision
+# header, the rest are aerofit-fit's. Each command is compiled once; the
+# helpers of support/ are a static library, so a program links those its
+# commands call (a Ceres call in a command of `aerofit` fails its link).
+set(light_command_names simulate static import)
+set(light_command_sources)
+foreach(name ${light_command_names})
+  list(APPEND light_command_sources ${CMAKE_CURRENT_SOURCE_DIR}/cmd_${name}.cc)
+endforeach()
+set(fit_command_sources ${command_sources})
+list(REMOVE_ITEM fit_command_sources ${light_command_sources})
+function(command_names out)
+  set(names)
+  foreach(file ${ARGN})
+    get_filename_component(stem ${file} NAME_WE)
+    string(REGEX REPLACE "^cmd_" "" name ${stem})
+    list(APPEND names ${name})
+  endforeach()
+  list(JOIN names " " names)
+  set(${out} "${names}" PARENT_SCOPE)
+endfunction()
+command_names(fit_command_names ${fit_command_sources})
+command_names(video_command_names ${video_command_sources})
 
-add_executable(aerofit main.cc ${observation_files})
-target_link_libraries(aerofit PRIVATE aerofit_commands)
+# Where a program finds the next one and the plot module: beside itself
+# (this build tree), else in libexec/aerofit relative to its own directory
+# (the install, where aerofit is in bin and the others in libexec/aerofit).
+include(GNUInstallDirs)
+set(libexec_dir ${CMAKE_INSTALL_LIBEXECDIR}/aerofit)
+file(RELATIVE_PATH libexec_relative ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${libexec_dir})
+set(program_definitions AEROFIT_LIBEXEC_RELATIVE="${libexec_relative}"
+                        AEROFIT_PLOT_MODULE="aerofit-plot.so")
+
+# Each program compiles support/observation_files.cc itself: with vision's
+# reader of OpenCV camera files (aerofit-video), without OpenCV (aerofit-fit;
+# `aerofit` reads no observation file).
+set(observation_files ${CMAKE_CURRENT_SOURCE_DIR}/support/observation_files.cc)
+set(plot_module_source ${CMAKE_CURRENT_SOURCE_DIR}/support/plot.cc)
+list(REMOVE_ITEM support_sources ${observation_files} ${plot_module_source})
+add_library(aerofit_tool_support STATIC ${support_sources})
+target_include_directories(aerofit_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aerofit_tool_support PUBLIC aerofit::core aerofit::camera aerofit::fit
+                                                  CLI11::CLI11 ${CMAKE_DL_LIBS} aerofit_options)
+target_compile_definitions(aerofit_tool_support PRIVATE ${program_definitions})
+add_library(aerofit_light_commands OBJECT ${light_command_sources})
+target_link_libraries(aerofit_light_commands PUBLIC aerofit_tool_support)
+add_library(aerofit_fit_commands OBJECT ${fit_command_sources})
+target_link_libraries(aerofit_fit_commands PUBLIC aerofit_tool_support)
+
+add_library(aerofit_plot MODULE ${plot_module_source})
+set_target_properties(aerofit_plot PROPERTIES OUTPUT_NAME aerofit-plot PREFIX "" SUFFIX ".so"
+                                              CXX_VISIBILITY_PRESET hidden)
+target_include_directories(aerofit_plot PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Its copy of core's atomic files stays its own.
+target_link_libraries(aerofit_plot PRIVATE aerofit::core PkgConfig::PLPLOT aerofit_options
+                                           $<$<CXX_COMPILER_ID:GNU,Clang>:-Wl,--exclude-libs,ALL>)
+install(TARGETS aerofit_plot LIBRARY DESTINATION ${libexec_dir})
+
+add_executable(aerofit_fit_program main.cc ${observation_files})
+set_target_properties(aerofit_fit_program PROPERTIES OUTPUT_NAME aerofit-fit)
+target_link_libraries(aerofit_fit_program PRIVATE aerofit_light_commands aerofit_fit_commands)
+target_link_options(aerofit_fit_program PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:LINKER:--as-needed>)
+install(TARGETS aerofit_fit_program RUNTIME DESTINATION ${libexec_dir})
+
+add_executable(aerofit main.cc)
+target_link_libraries(aerofit PRIVATE aerofit_light_commands)
 target_link_options(aerofit PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:LINKER:--as-needed>)
+target_compile_definitions(aerofit PRIVATE AEROFIT_FIT_PROGRAM="aerofit-fit"
+                                           AEROFIT_FIT_COMMANDS="${fit_command_names}")
+# Building the program builds them all.
+add_dependencies(aerofit aerofit_fit_program aerofit_plot)
+
 if(video_command_sources)
   add_executable(aerofit_video main.cc ${observation_files} ${video_command_sources})
   set_target_properties(aerofit_video PROPERTIES OUTPUT_NAME aerofit-video)
-  target_link_libraries(aerofit_video PRIVATE aerofit_commands aerofit::vision)
+  target_link_libraries(aerofit_video PRIVATE aerofit_light_commands aerofit_fit_commands
+                                              aerofit::vision)
   # Whether this program reads OpenCV's camera files (support/observation_files.cc).
   target_compile_definitions(aerofit_video PRIVATE AEROFIT_WITH_VISION=1)
-  # Where aerofit finds it: beside itself (this build tree), else in
-  # libexec/aerofit relative to its own directory (the install).
-  include(GNUInstallDirs)
-  set(video_program_dir ${CMAKE_INSTALL_LIBEXECDIR}/aerofit)
-  file(RELATIVE_PATH video_program_relative ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
-       ${CMAKE_INSTALL_PREFIX}/${video_program_dir})
-  target_compile_definitions(aerofit PRIVATE AEROFIT_WITH_VISION=0 AEROFIT_VIDEO_PROGRAM="aerofit-video"
-                                             AEROFIT_VIDEO_PROGRAM_DIR="${video_program_relative}")
-  # Building the program builds both.
+  foreach(program aerofit aerofit_fit_program)
+    target_compile_definitions(${program} PRIVATE AEROFIT_VIDEO_PROGRAM="aerofit-video"
+                                                  AEROFIT_VIDEO_COMMANDS="${video_command_names}")
+  endforeach()
   add_dependencies(aerofit aerofit_video)
-  install(TARGETS aerofit_video RUNTIME DESTINATION ${video_program_dir})
-else()
-  target_compile_definitions(aerofit PRIVATE AEROFIT_WITH_VISION=0)
+  install(TARGETS aerofit_video RUNTIME DESTINATION ${libexec_dir})
 endif()
+target_compile_definitions(aerofit_fit_program PRIVATE AEROFIT_WITH_VISION=0)
 
 if(bench_sources)
   add_executable(aerofit_bench ${bench_sources})

@@ -216,12 +216,8 @@ int RunCalibrate(const CalibrateOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"calibrate", 70, [](CLI::App& app) -> std::function<int()> {
+    {"calibrate", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<CalibrateOptions>();
-       CLI::App* sub =
-           app.add_subcommand("calibrate",
-                              "Calibrate a camera: chessboard intrinsics, pose from points, or a "
-                              "flight-plane model (or convert a camera file)");
        sub->footer(
            "Examples (the pose of a camera from surveyed points in its view):\n"
            "  aerofit calibrate --points vision/examples/side_points.json --intrinsics "

@@ -143,12 +143,8 @@ int RunCompare(const CompareOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"compare", 35, [](CLI::App& app) -> std::function<int()> {
+    {"compare", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<CompareOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "compare",
-           "Compare coefficient laws (constant, linear, saturating, ...) by AIC, BIC "
-           "and cross-validation over flights");
        sub->footer(
            "Example:\n"
            "  aerofit compare datasets/paper/observations/balls.json --laws "

@@ -92,10 +92,8 @@ int RunFit(const FitOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"fit", 30, [](CLI::App& app) -> std::function<int()> {
+    {"fit", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<FitOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "fit", "Fit elemental coefficients (and launch nuisances) to observations");
        sub->footer(
            "Examples:\n"
            "  aerofit fit datasets/paper/observations/balls.json --free cd,cm --out "

@@ -128,10 +128,8 @@ int RunImport(ImportOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"import", 80, [](CLI::App& app) -> std::function<int()> {
+    {"import", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<ImportOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "import", "Turn real measurements into observations (SpinDOE, Statcast, OSP Tracker)");
        sub->footer(
            "Examples (on the excerpts shipped for the tests; the real files are in\n"
            "../shared/datasets/real when you have them):\n"

@@ -254,10 +254,8 @@ int RunInvariance(const InvarianceOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"invariance", 40, [](CLI::App& app) -> std::function<int()> {
+    {"invariance", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<InvarianceOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "invariance", "Test whether objects share the same elemental coefficients");
        sub->footer(
            "Examples:\n  aerofit invariance datasets/paper/observations/balls.json "
            "--out invariance.json --plot invariance.png\n"

@@ -268,10 +268,8 @@ int RunPlan(const PlanOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"plan", 35, [](CLI::App& app) -> std::function<int()> {
+    {"plan", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<PlanOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "plan", "Predict the sigmas a shoot will give, before filming (Cramer-Rao bound)");
        sub->footer(
            "Examples:\n"
            "  aerofit plan datasets/plan/ball_side.json --free cd,cm,speed --target cd=2%\n"

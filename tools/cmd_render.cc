@@ -104,10 +104,8 @@ int RunRender(const RenderCommandOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"render", 60, [](CLI::App& app) -> std::function<int()> {
+    {"render", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<RenderCommandOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "render", "Render a simulated flight through a camera into a video, with its truth");
        sub->footer(
            "Example:\n  aerofit render datasets/paper/F1.json --camera "
            "vision/examples/side_camera.json --out F1.avi --truth F1_truth.json --distractor\n"

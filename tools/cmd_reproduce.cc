@@ -257,12 +257,8 @@ int RunReproduce(const ReproduceOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"reproduce", 20, [](CLI::App& app) -> std::function<int()> {
+    {"reproduce", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<ReproduceOptions>();
-       CLI::App* sub =
-           app.add_subcommand("reproduce",
-                              "Run the paper's cases with its coefficients, refit them, and "
-                              "compare with the paper and the experiments");
        sub->footer(
            "Example:\n"
            "  aerofit reproduce datasets/paper --no-refit --out report.json --plots plots\n"

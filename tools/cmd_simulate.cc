@@ -51,9 +51,8 @@ int RunSimulate(const SimulateOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"simulate", 10, [](CLI::App& app) -> std::function<int()> {
+    {"simulate", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<SimulateOptions>();
-       CLI::App* sub = app.add_subcommand("simulate", "Simulate one flight from a scenario file");
        sub->footer(
            "Example:\n  aerofit simulate datasets/paper/F1.json --out F1.json "
            "--csv F1.csv --plot F1.png");

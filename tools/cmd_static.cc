@@ -64,10 +64,8 @@ int RunStatic(const StaticOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"static", 15, [](CLI::App& app) -> std::function<int()> {
+    {"static", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<StaticOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "static", "Hold the body in a virtual wind tunnel: classical CL, CD, CM from the model");
        sub->footer(
            "Angles, speeds and spins are lists and ranges: -10:30:1, 0,5,10, 2:8:2,20.\n"
            "Defaults: --aoa -10:30:1 for a disc, 0 for a ball; --speed the scenario's launch "

@@ -170,10 +170,8 @@ int RunTrack(const TrackCommandOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"track", 50, [](CLI::App& app) -> std::function<int()> {
+    {"track", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<TrackCommandOptions>();
-       CLI::App* sub =
-           app.add_subcommand("track", "Track a flying object through a video (fixed camera)");
        sub->footer(
            "Example (render a clip, then track it):\n"
            "  aerofit render datasets/paper/F1.json --camera vision/examples/side_camera.json "

@@ -179,10 +179,8 @@ int RunVideo(const VideoCommandOptions& o) {
 }
 
 const bool registered = RegisterCommand(
-    {"video", 55, [](CLI::App& app) -> std::function<int()> {
+    {"video", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<VideoCommandOptions>();
-       CLI::App* sub = app.add_subcommand(
-           "video", "One phone clip of a ball to cd (and cm), the camera guessed and fitted");
        sub->footer(
            "Example (render a basketball lob as a phone would film it, then fit it with\n"
            "nothing calibrated):\n"

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "aerofit/core/atomic_file.h"
+#include "aerofit/core/error.h"
 
 namespace aerofit::cli {
 namespace {
@@ -145,10 +147,8 @@ void DrawPanel(const Panel& p) {
   }
 }
 
-}  // namespace
-
-void WritePlot(const std::string& path, const std::string& title, const std::vector<Panel>& panels,
-               int width, int height_per_panel) {
+void DrawPlot(const std::string& path, const std::string& title, const std::vector<Panel>& panels,
+              int width, int height_per_panel) {
   WriteWithTemporary(path, [&](const std::string& tmp) {
     plsdev("pngcairo");
     plsfnam(tmp.c_str());
@@ -167,4 +167,23 @@ void WritePlot(const std::string& path, const std::string& title, const std::vec
   });
 }
 
+}  // namespace
 }  // namespace aerofit::cli
+
+// The module's entry (plot.h, WritePlotFunction); the only symbol it exports.
+extern "C" __attribute__((visibility("default"))) int aerofit_write_plot(
+    const std::string& path, const std::string& title,
+    const std::vector<aerofit::cli::Panel>& panels, int width, int height_per_panel,
+    std::string* error) {
+  static_assert(std::is_same_v<decltype(&aerofit_write_plot), aerofit::cli::WritePlotFunction>);
+  try {
+    aerofit::cli::DrawPlot(path, title, panels, width, height_per_panel);
+    return 0;
+  } catch (const aerofit::InputError& e) {
+    *error = e.what();
+    return 2;
+  } catch (const std::exception& e) {
+    *error = e.what();
+    return 1;
+  }
+}

@@ -1,4 +1,9 @@
 // Figures of flights and estimates, drawn with PLplot's cairo PNG driver.
+//
+// PLplot (some 11 shared libraries, 5 ms of a process start) is linked only
+// by the module aerofit-plot.so (support/plot.cc), which WritePlot
+// (support/plot_module.cc) loads with dlopen at the first figure: the
+// commands that draw none never load it.
 #ifndef AEROFIT_TOOLS_SUPPORT_PLOT_H_
 #define AEROFIT_TOOLS_SUPPORT_PLOT_H_
 
@@ -44,6 +49,14 @@ struct Panel {
 // aerofit::InputError if the file cannot be written.
 void WritePlot(const std::string& path, const std::string& title, const std::vector<Panel>& panels,
                int width = 1000, int height_per_panel = 420);
+
+// The plot module's one exported function: WritePlot's work. Returns 0, or
+// the kind of its error (1 aerofit::WorkError, 2 aerofit::InputError) with
+// its message in *error; exceptions do not cross the module's boundary.
+using WritePlotFunction = int (*)(const std::string& path, const std::string& title,
+                                  const std::vector<Panel>& panels, int width, int height_per_panel,
+                                  std::string* error);
+inline constexpr char kWritePlotSymbol[] = "aerofit_write_plot";
 
 // Colours (cmap0 after our palette).
 constexpr int kBlack = 1, kRed = 2, kGreen = 3, kBlue = 4, kOrange = 5, kGrey = 6, kPurple = 7;
