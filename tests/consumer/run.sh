@@ -83,16 +83,22 @@ case "$mode" in
     cmake --install "$build" --prefix "$work/prefix" > /dev/null
     step "installed $build"
     # The installed program, where the build has it: `aerofit` runs, and
-    # finds aerofit-video (its video commands) relative to itself.
+    # finds aerofit-fit (its fitting commands), aerofit-video (its video
+    # commands) and the plot module relative to itself.
     if [[ -x "$build/tools/aerofit" ]]; then
       "$work/prefix/bin/aerofit" --version > /dev/null || fail "the installed aerofit --version"
+      "$work/prefix/bin/aerofit" fit --help | grep -q 'Fit elemental coefficients' ||
+        fail "the installed aerofit did not run its fitting commands (fit --help)"
+      "$work/prefix/bin/aerofit" simulate "$source/datasets/paper/F1.json" --out "$work/F1.json" \
+        --plot "$work/F1.png" 2> /dev/null || fail "the installed aerofit simulate --plot"
+      [[ -s "$work/F1.png" ]] || fail "the installed aerofit simulate --plot wrote no figure"
       if [[ -x "$build/tools/aerofit-video" ]]; then
         "$work/prefix/bin/aerofit" track --help | grep -q 'Track a flying object' ||
           fail "the installed aerofit did not run its video commands (track --help)"
         "$work/prefix/bin/aerofit" --help | grep -q '^  track ' ||
           fail "the installed aerofit --help does not list track"
       fi
-      step "the installed aerofit runs, with its video commands where built"
+      step "the installed aerofit runs, with its fitting and video commands (where built) and figures"
     fi
     if [[ -n "$(find "$work/prefix" -name aerofit-vision-targets.cmake)" ]]; then
       consumer full "$work/prefix" "fit;vision"

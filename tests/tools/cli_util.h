@@ -17,10 +17,12 @@ struct RunResult {
   std::string output;  // stdout and stderr together
 };
 
-// Runs `aerofit ARGS` through the shell, in `dir` if given.
-inline RunResult RunAerofit(const std::string& args, const std::string& dir = "") {
-  std::string cmd = (dir.empty() ? "" : "cd '" + dir + "' && ") + std::string("'") + AEROFIT_EXE +
-                    "' " + args + " 2>&1";
+// Runs `ENV aerofit ARGS` through the shell (ENV: assignments such as
+// LD_DEBUG=libs, or empty), in `dir` if given.
+inline RunResult RunAerofitWithEnv(const std::string& env, const std::string& args,
+                                   const std::string& dir = "") {
+  std::string cmd = (dir.empty() ? "" : "cd '" + dir + "' && ") + env + " '" + AEROFIT_EXE + "' " +
+                    args + " 2>&1";
   RunResult r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -29,6 +31,11 @@ inline RunResult RunAerofit(const std::string& args, const std::string& dir = ""
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+// Runs `aerofit ARGS` through the shell, in `dir` if given.
+inline RunResult RunAerofit(const std::string& args, const std::string& dir = "") {
+  return RunAerofitWithEnv("", args, dir);
 }
 
 inline void WriteText(const std::string& path, const std::string& text) {

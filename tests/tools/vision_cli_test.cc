@@ -122,10 +122,11 @@ void WriteBoardView(const fs::path& path, const Eigen::Matrix3d& R, const Eigen:
   out << "P5\n" << w << " " << h << "\n255\n" << data;
 }
 
-// aerofit runs its video commands by executing aerofit-video beside it
-// (tools/main.cc; the install's layout is checked by PackageConsumer): a
-// copy of aerofit alone still runs its own commands, and a video command
-// fails in one line, exit 1, naming what is missing.
+// aerofit runs its fitting and video commands by executing aerofit-fit and
+// aerofit-video beside it (tools/main.cc; the install's layout is checked
+// by PackageConsumer): a copy of aerofit alone still runs its own commands
+// and lists all in its help, and a command of the others fails in one line,
+// exit 1, naming what is missing.
 TEST_F(VisionCliTest, AerofitWithoutAerofitVideoRunsItsOwnCommandsAndSaysWhatIsMissing) {
   const fs::path alone = dir_ / "aerofit";
   fs::copy_file(AEROFIT_EXE, alone);
@@ -143,6 +144,13 @@ TEST_F(VisionCliTest, AerofitWithoutAerofitVideoRunsItsOwnCommandsAndSaysWhatIsM
   const Result version = run("--version");
   EXPECT_EQ(version.code, 0);
   EXPECT_NE(version.out.find("aerofit 0.1.0"), std::string::npos) << version.out;
+  const Result help = run("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("\n  track "), std::string::npos) << help.out;
+  const Result fit = run("fit --help");
+  EXPECT_EQ(fit.code, 1);
+  EXPECT_EQ(fit.err.rfind("aerofit: failed: the fitting commands are in aerofit-fit", 0), 0u)
+      << fit.err;
   const Result track = run("track --help");
   EXPECT_EQ(track.code, 1);
   EXPECT_EQ(track.err.rfind("aerofit: failed: the video commands are in aerofit-video", 0), 0u)
