@@ -74,6 +74,10 @@ def main():
         cases.append(("aerofit simulate F1 --plot" + mark,
                       [aerofit, "simulate", "datasets/paper/F1.json", "--out", flight_out,
                        "--plot", os.path.join(out, "F1.png")]))
+    # What `aerofit fit` costs over aerofit-fit alone: the exec from aerofit.
+    fit_program = os.path.join(build, "tools", "aerofit-fit")
+    if os.path.exists(fit_program):
+        cases.append(("aerofit-fit fit --help (directly)", [fit_program, "fit", "--help"]))
     # aerofit-video has every command and links all of OpenCV.
     video = os.path.join(build, "tools", "aerofit-video")
     if os.path.exists(video):
