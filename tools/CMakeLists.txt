@@ -27,7 +27,8 @@ endif()
 # process's start is mostly the loading of its shared libraries. OpenCV's
 # video and image modules pull in some 220 (FFmpeg, GStreamer, GDAL...), a
 # quarter of a second; Ceres some 17 (glog, SuiteSparse, LAPACK, ATLAS,
-# gfortran...), about 9 ms; PLplot some 11, about 5 ms. So the program is
+# gfortran...), about 5 ms of CPU; PLplot 12, about 2 ms (docs/PERFORMANCE.md,
+# "Start-up"). So the program is
 # three, each a superset of the one before, and each executes the next in its
 # own place (same arguments) for a subcommand it has not:
 #   aerofit        simulate, static, import, --version, --help: neither

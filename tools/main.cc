@@ -4,7 +4,7 @@
 // one before, for start-up: a process's start is mostly the loading of its
 // shared libraries.
 //   aerofit        simulate, static, import: neither Ceres nor OpenCV;
-//   aerofit-fit    and the commands that fit: Ceres (about 9 ms to load);
+//   aerofit-fit    and the commands that fit: Ceres (about 5 ms to load);
 //   aerofit-video  every command: Ceres and all of OpenCV (a quarter of a
 //                  second).
 // A program executes the one that has the subcommand in its own place (the
