@@ -30,8 +30,8 @@ for law in paper linear; do
   run $A fit "$OUT/table_tennis.json" --free cd,cm --magnus-law $law \
     --out "$OUT/table_tennis_$law.json" 2> "$OUT/table_tennis_$law.txt"
 done
-# Spin free with a prior at the measured vector (60 flights: with all 206 the
-# solver needs more than 200 iterations, docs/REAL_DATA.md).
+# Spin free with a prior at the measured vector, on the first 60 flights (all
+# 206 converge since stop 26, in about a minute: docs/REAL_DATA.md).
 run $A import spindoe "$REAL/spindoe_table_tennis_trajectories" --spin prior --max-flights 60 \
   --out "$OUT/table_tennis_prior.json"
 for law in paper linear; do
