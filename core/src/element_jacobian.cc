@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <vector>
 
 #include "target_clones.h"
 
@@ -19,9 +20,11 @@ namespace aerofit {
 //          for the moment g = c x f.
 //   lift:  n = u x c, k = A |u|^2 sign/|n|, h = k n, p = c x n,
 //          dh/du = n m^T + k [c]x^T with m = alpha u - beta p,
-//          alpha = 2 A sign/|n|, beta = A |u|^2 sign/|n|^3, so that
-//          d h/dU = S(n m^T) + [S(k c)]x^T,   d h/dw = S(n (c x m)^T) - S(k P),
-//          d l/dU = S(p m^T) + S(k P),        d l/dw = S(p (c x m)^T) + [S(k|c|^2 c)]x^T
+//          alpha = 2 A sign/|n|, beta = A |u|^2 sign/|n|^3, and as n is
+//          orthogonal to c, c x m = gamma n with gamma = beta |c|^2 - alpha,
+//          so that
+//          d h/dU = S(n m^T) + [S(k c)]x^T,   d h/dw = S(gamma n n^T) - S(k P),
+//          d l/dU = S(p m^T) + S(k P),        d l/dw = S(gamma p n^T) + [S(k|c|^2 c)]x^T
 //          for the moment l = c x h.
 // Only plain scalar sums: the loop vectorises like the double one.
 namespace {
@@ -33,7 +36,8 @@ Eigen::Matrix3d Skew(double x, double y, double z) {
   return m;
 }
 
-// The drag sums and rows 0-5 of the Jacobian; the lift rows are zeroed.
+// The drag sums and rows 0-5 of the Jacobian (surface patches); the lift
+// rows are zeroed.
 inline void DragJacobian(const ElementMesh& mesh, const Vec3<double>& U, const Vec3<double>& w,
                          ElementSums<double>* sums, ElementJacobian* jacobian) {
   const double* cx = mesh.cx.data();
@@ -117,53 +121,145 @@ inline void DragJacobian(const ElementMesh& mesh, const Vec3<double>& U, const V
   jacobian->block<3, 3>(3, 3) = SP + Sqq;
 }
 
-// The lift sums and rows 6-11 of the Jacobian, the weight held constant.
+// The first pass of DragLiftJacobian: each cell's square roots and
+// divisions, A |u|, b = A/|u|, the weight over |n| rq and 1/|n|^2 (values
+// as LiftWeightOverNorm's). In a loop of their own their latency overlaps
+// across cells; inside the long accumulating loop they stalled it. The
+// arguments are __restrict: the stores cannot touch the mesh, so that the
+// loop vectorises without run-time alias checks.
 template <bool kCellAverageSign>
-inline void LiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, const Vec3<double>& w,
-                         const Vec3<double>& up, ElementSums<double>* sums,
-                         ElementJacobian* jacobian) {
+inline void CellFactors(int n, const double* __restrict cx, const double* __restrict cy,
+                        const double* __restrict cz, const double* __restrict A,
+                        const double* __restrict Nx, const double* __restrict Ny,
+                        const double* __restrict Nz, const Vec3<double>& U, const Vec3<double>& w,
+                        const Vec3<double>& up, double* __restrict f_kd, double* __restrict f_b,
+                        double* __restrict f_rq, double* __restrict f_inv_n2) {
+  const double Ux = U[0], Uy = U[1], Uz = U[2];
+  const double wx = w[0], wy = w[1], wz = w[2];
+  const double upx = up[0], upy = up[1], upz = up[2];
+  const StraddleGradient<double> grad(U, w, up);
+  constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
+  for (int e = 0; e < n; ++e) {
+    const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
+    const double ux = Ux + wy * c2 - wz * c1;
+    const double uy = Uy + wz * c0 - wx * c2;
+    const double uz = Uz + wx * c1 - wy * c0;
+    const double s2 = ux * ux + uy * uy + uz * uz;
+    const double s = std::sqrt(s2);
+    f_kd[e] = A[e] * s;
+    f_b[e] = s2 > 0 ? A[e] / (s > 0 ? s : 1.0) : 0.0;
+    const double nx = uy * c2 - uz * c1;
+    const double ny = uz * c0 - ux * c2;
+    const double nz = ux * c1 - uy * c0;
+    const double cc = c0 * c0 + c1 * c1 + c2 * c2;
+    // The lift weight over |n| (LiftWeightOverNorm), and 1/|n|^2.
+    const double n2 = nx * nx + ny * ny + nz * nz;
+    const double n_up = nx * upx + ny * upy + nz * upz;
+    const double nup2 = n_up * n_up;
+    const bool has_direction = n2 > (r2 * cc) * s2;
+    const bool has_up_side = nup2 > r2 * n2;
+    if constexpr (kCellAverageSign) {
+      const double D2 = grad.Width2(c0, c1, c2, Nx[e], Ny[e], Nz[e], A[e]);
+      const bool inside = nup2 < D2;
+      const bool has_lift = has_direction & (has_up_side | (inside & (D2 > r2 * n2)));
+      const double band = inside ? D2 : nup2;
+      const double q = 1.0 / std::sqrt(has_lift ? n2 * band : 1.0);
+      const double x2 = nup2 * n2 * (q * q);
+      f_rq[e] = has_lift ? n_up * q * (1.5 - 0.5 * x2) : 0.0;
+      f_inv_n2[e] = (q * q) * band;
+    } else {
+      const bool has_lift = has_direction & has_up_side;
+      const double q = 1.0 / std::sqrt(has_lift ? n2 : 1.0);
+      f_rq[e] = has_lift ? (n_up < 0 ? -q : q) : 0.0;
+      f_inv_n2[e] = q * q;
+    }
+  }
+}
+
+// For prism cells: drag and lift and all 12 rows in one pass (u, |u|, n =
+// u x c = -q and P computed once), the lift weight held constant. Values as
+// the double loop computes them (element_loops.h): the weight over |n| with
+// one square root and one division (LiftWeightOverNorm), from which 1/|n|^2
+// follows as q^2 max(D^2, n_up^2) without another division.
+template <bool kCellAverageSign>
+inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, const Vec3<double>& w,
+                             const Vec3<double>& up, ElementSums<double>* sums,
+                             ElementJacobian* jacobian) {
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
   const double* cz = mesh.cz.data();
   const double* A = mesh.area.data();
+  const double* Nx = mesh.nx.data();
+  const double* Ny = mesh.ny.data();
+  const double* Nz = mesh.nz.data();
   const int n = static_cast<int>(mesh.size());
   const double Ux = U[0], Uy = U[1], Uz = U[2];
   const double wx = w[0], wy = w[1], wz = w[2];
-  const double upx = up[0], upy = up[1], upz = up[2];
-  constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
+  std::vector<double> factors(4 * static_cast<size_t>(n));
+  double* f_kd = factors.data();
+  double* f_b = f_kd + n;
+  double* f_rq = f_b + n;
+  double* f_inv_n2 = f_rq + n;
+  CellFactors<kCellAverageSign>(n, cx, cy, cz, A, Nx, Ny, Nz, U, w, up, f_kd, f_b, f_rq, f_inv_n2);
+  // drag
+  double du0 = 0, du1 = 0, du2 = 0, dc0 = 0, dc1 = 0, dc2 = 0;
+  double sa = 0, sac0 = 0, sac1 = 0, sac2 = 0;
+  double uu00 = 0, uu01 = 0, uu02 = 0, uu11 = 0, uu12 = 0, uu22 = 0;
+  double un[9] = {0};  // S(b u n^T) = -S(b u q^T)
+  double aP00 = 0, aP01 = 0, aP02 = 0, aP11 = 0, aP12 = 0, aP22 = 0;
+  double nn00 = 0, nn01 = 0, nn02 = 0, nn11 = 0, nn12 = 0, nn22 = 0;  // S(b n n^T)
+  // lift
   double ln0 = 0, ln1 = 0, ln2 = 0, lc0 = 0, lc1 = 0, lc2 = 0;
   double skc0 = 0, skc1 = 0, skc2 = 0, skcc0 = 0, skcc1 = 0, skcc2 = 0;
-  double P00 = 0, P01 = 0, P02 = 0, P11 = 0, P12 = 0, P22 = 0;
+  double kP00 = 0, kP01 = 0, kP02 = 0, kP11 = 0, kP12 = 0, kP22 = 0;
   double nm[9] = {0}, ncm[9] = {0}, pm[9] = {0}, pcm[9] = {0};
   for (int e = 0; e < n; ++e) {
     const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
-    const double ux = Ux + (wy * c2 - wz * c1);
-    const double uy = Uy + (wz * c0 - wx * c2);
-    const double uz = Uz + (wx * c1 - wy * c0);
+    const double ux = Ux + wy * c2 - wz * c1;
+    const double uy = Uy + wz * c0 - wx * c2;
+    const double uz = Uz + wx * c1 - wy * c0;
     const double s2 = ux * ux + uy * uy + uz * uz;
+    const double kd = f_kd[e], b = f_b[e];
+    du0 += kd * ux;
+    du1 += kd * uy;
+    du2 += kd * uz;
     const double nx = uy * c2 - uz * c1;
     const double ny = uz * c0 - ux * c2;
     const double nz = ux * c1 - uy * c0;
-    const double n2 = nx * nx + ny * ny + nz * nz;
+    dc0 -= kd * nx;
+    dc1 -= kd * ny;
+    dc2 -= kd * nz;
+    sa += kd;
+    sac0 += kd * c0;
+    sac1 += kd * c1;
+    sac2 += kd * c2;
+    const double bu0 = b * ux, bu1 = b * uy, bu2 = b * uz;
+    uu00 += bu0 * ux;
+    uu01 += bu0 * uy;
+    uu02 += bu0 * uz;
+    uu11 += bu1 * uy;
+    uu12 += bu1 * uz;
+    uu22 += bu2 * uz;
+    const double bn0 = b * nx, bn1 = b * ny, bn2 = b * nz;
+    nn00 += bn0 * nx;
+    nn01 += bn0 * ny;
+    nn02 += bn0 * nz;
+    nn11 += bn1 * ny;
+    nn12 += bn1 * nz;
+    nn22 += bn2 * nz;
     const double cc = c0 * c0 + c1 * c1 + c2 * c2;
-    const double n_up = nx * upx + ny * upy + nz * upz;
-    // The generic loop's tests (wrench.h): in a cell-average band of real
-    // width the weight needs no up side.
-    const bool has_direction = n2 > r2 * cc * s2;
-    bool has_lift = has_direction & (n_up * n_up > r2 * n2);
-    double weight = n_up < 0 ? -1.0 : 1.0;
-    if constexpr (kCellAverageSign) {
-      const double D2 = LiftStraddleWidth2(mesh, e, U, w, up);
-      const bool inside = n_up * n_up < D2;
-      const double x = n_up / std::sqrt(inside ? D2 : 1.0);
-      weight = inside ? 0.5 * x * (3.0 - x * x) : weight;
-      has_lift = has_direction & (has_lift | (inside & (D2 > r2 * n2)));
-    }
-    const double inv_n = 1.0 / std::sqrt(has_lift ? n2 : 1.0);
-    const double sA = has_lift ? weight * A[e] : 0.0;
-    const double k = sA * s2 * inv_n;
-    const double alpha = 2.0 * sA * inv_n;
-    const double beta = k * inv_n * inv_n;
+    const double P00 = cc - c0 * c0, P01 = -c0 * c1, P02 = -c0 * c2;
+    const double P11 = cc - c1 * c1, P12 = -c1 * c2, P22 = cc - c2 * c2;
+    aP00 += kd * P00;
+    aP01 += kd * P01;
+    aP02 += kd * P02;
+    aP11 += kd * P11;
+    aP12 += kd * P12;
+    aP22 += kd * P22;
+    const double rq = f_rq[e], inv_n2 = f_inv_n2[e];
+    const double k = (A[e] * s2) * rq;
+    const double alpha = 2.0 * A[e] * rq;
+    const double beta = k * inv_n2;
     const double px = c1 * nz - c2 * ny;
     const double py = c2 * nx - c0 * nz;
     const double pz = c0 * ny - c1 * nx;
@@ -176,41 +272,55 @@ inline void LiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, const V
     const double m0 = alpha * ux - beta * px;
     const double m1 = alpha * uy - beta * py;
     const double m2 = alpha * uz - beta * pz;
-    // c x m
-    const double cm0 = c1 * m2 - c2 * m1;
-    const double cm1 = c2 * m0 - c0 * m2;
-    const double cm2 = c0 * m1 - c1 * m0;
-    const double nv[3] = {nx, ny, nz}, pv[3] = {px, py, pz};
-    const double mv[3] = {m0, m1, m2}, cmv[3] = {cm0, cm1, cm2};
+    // c x m = -alpha n - beta c x (c x n) = gamma n, as n is orthogonal to
+    // c: S(n (c x m)^T) is symmetric.
+    const double gamma = beta * cc - alpha;
+    const double nv[3] = {nx, ny, nz}, pv[3] = {px, py, pz}, buv[3] = {bu0, bu1, bu2};
+    const double mv[3] = {m0, m1, m2};
+    const double gn[3] = {gamma * nx, gamma * ny, gamma * nz};
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
+        un[3 * i + j] += buv[i] * nv[j];
         nm[3 * i + j] += nv[i] * mv[j];
-        ncm[3 * i + j] += nv[i] * cmv[j];
+        if (j >= i) ncm[3 * i + j] += nv[i] * gn[j];
         pm[3 * i + j] += pv[i] * mv[j];
-        pcm[3 * i + j] += pv[i] * cmv[j];
+        pcm[3 * i + j] += pv[i] * gn[j];
       }
     }
     skc0 += k * c0;
     skc1 += k * c1;
     skc2 += k * c2;
-    skcc0 += k * cc * c0;
-    skcc1 += k * cc * c1;
-    skcc2 += k * cc * c2;
-    P00 += k * (cc - c0 * c0);
-    P01 -= k * c0 * c1;
-    P02 -= k * c0 * c2;
-    P11 += k * (cc - c1 * c1);
-    P12 -= k * c1 * c2;
-    P22 += k * (cc - c2 * c2);
+    const double kcc = k * cc;
+    skcc0 += kcc * c0;
+    skcc1 += kcc * c1;
+    skcc2 += kcc * c2;
+    kP00 += k * P00;
+    kP01 += k * P01;
+    kP02 += k * P02;
+    kP11 += k * P11;
+    kP12 += k * P12;
+    kP22 += k * P22;
   }
+  sums->drag_u += Vec3<double>(du0, du1, du2);
+  sums->drag_cu += Vec3<double>(dc0, dc1, dc2);
   sums->lift_n += Vec3<double>(ln0, ln1, ln2);
   sums->lift_cn += Vec3<double>(lc0, lc1, lc2);
+  Eigen::Matrix3d Suu, Suq, SaP, Sqq;
+  Suu << uu00, uu01, uu02, uu01, uu11, uu12, uu02, uu12, uu22;
+  Suq = -Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(un);
+  SaP << aP00, aP01, aP02, aP01, aP11, aP12, aP02, aP12, aP22;
+  Sqq << nn00, nn01, nn02, nn01, nn11, nn12, nn02, nn12, nn22;
+  const Eigen::Matrix3d Kac = Skew(sac0, sac1, sac2);
+  jacobian->block<3, 3>(0, 0) = sa * Eigen::Matrix3d::Identity() + Suu;
+  jacobian->block<3, 3>(0, 3) = Kac.transpose() + Suq;
+  jacobian->block<3, 3>(3, 0) = Kac + Suq.transpose();
+  jacobian->block<3, 3>(3, 3) = SaP + Sqq;
   Eigen::Matrix3d Snm, Sncm, Spm, Spcm, SkP;
   Snm = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(nm);
-  Sncm = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(ncm);
+  Sncm << ncm[0], ncm[1], ncm[2], ncm[1], ncm[4], ncm[5], ncm[2], ncm[5], ncm[8];
   Spm = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pm);
   Spcm = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pcm);
-  SkP << P00, P01, P02, P01, P11, P12, P02, P12, P22;
+  SkP << kP00, kP01, kP02, kP01, kP11, kP12, kP02, kP12, kP22;
   jacobian->block<3, 3>(6, 0) = Snm + Skew(skc0, skc1, skc2).transpose();
   jacobian->block<3, 3>(6, 3) = Sncm - SkP;
   jacobian->block<3, 3>(9, 0) = Spm + SkP;
@@ -219,19 +329,19 @@ inline void LiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, const V
 
 }  // namespace
 
-// Each clone inlines (flatten) the drag loop and both versions of the lift
-// loop.
+// Each clone inlines (flatten) the drag loop and both versions of the drag
+// and lift loop.
 AEROFIT_TARGET_CLONES_FLATTEN
 void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                 const Vec3<double>& w, const Vec3<double>& up, bool with_lift,
                                 LiftSign lift_sign, ElementSums<double>* sums,
                                 ElementJacobian* jacobian) {
-  DragJacobian(mesh, U, w, sums, jacobian);
-  if (!with_lift) return;
-  if (lift_sign == LiftSign::kCellAverage) {
-    LiftJacobian<true>(mesh, U, w, up, sums, jacobian);
+  if (!with_lift) {
+    DragJacobian(mesh, U, w, sums, jacobian);
+  } else if (lift_sign == LiftSign::kCellAverage) {
+    DragLiftJacobian<true>(mesh, U, w, up, sums, jacobian);
   } else {
-    LiftJacobian<false>(mesh, U, w, up, sums, jacobian);
+    DragLiftJacobian<false>(mesh, U, w, up, sums, jacobian);
   }
 }
 

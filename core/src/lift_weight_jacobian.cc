@@ -2,7 +2,6 @@
 // AccumulateLiftWeightJacobian): a vectorised pass finds the cells in the
 // band around their flip line, and only those few do the rest.
 #include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -14,11 +13,11 @@ namespace aerofit {
 constexpr int kStraddleBlock = 64;
 
 // n_up^2 - D^2 for the cells [start, start + count): negative inside the
-// band. The pass that every evaluation makes, so it is vectorised for the
-// CPU like the element loops.
-AEROFIT_TARGET_CLONES
-static void StraddleExcess(const ElementMesh& mesh, int start, int count, const Vec3<double>& U,
-                           const Vec3<double>& w, const Vec3<double>& up, double* excess) {
+// band. The pass that every evaluation makes, vectorised for the CPU like
+// the element loops (inlined into AccumulateLiftWeightJacobian's clones).
+static inline void StraddleExcess(const ElementMesh& mesh, int start, int count,
+                                  const Vec3<double>& U, const Vec3<double>& w,
+                                  const Vec3<double>& up, double* excess) {
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
   const double* cz = mesh.cz.data();
@@ -48,13 +47,30 @@ static void StraddleExcess(const ElementMesh& mesh, int start, int count, const 
 //   dn_up/dU = c x up, dn_up/dw = c (up . c) - |c|^2 up, dn_up/dup = n;
 //   dD = D (g^T / |g|^2) dgrad, g = grad_c n_up projected on the cell's
 //   plane, dgrad/dU = [up]x, dgrad/dw = (up . c) I + up c^T - 2 c up^T,
-//   dgrad/dup = -[U]x + w c^T + (w . c) I - 2 c w^T.
+//   dgrad/dup = -[U]x + w c^T + (w . c) I - 2 c w^T, so that
+//   g^T dgrad = [(g x up)^T, (up . c) g^T + (g . up) c^T - 2 (g . c) up^T,
+//                (U x g)^T + (g . w) c^T + (w . c) g^T - 2 (g . c) w^T]
+// (g is orthogonal to N, so the projection's derivative drops out).
 // The band test is one vectorised pass over a block of cells; the few
-// cells inside then do the rest.
+// cells inside then do the rest, in scalars (3-vectors as plain arrays:
+// the small fixed-size products cost more than the arithmetic in Eigen).
+namespace {
+
+inline void Cross(const double* a, const double* b, double* out) {
+  out[0] = a[1] * b[2] - a[2] * b[1];
+  out[1] = a[2] * b[0] - a[0] * b[2];
+  out[2] = a[0] * b[1] - a[1] * b[0];
+}
+inline double Dot(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+}  // namespace
+
+AEROFIT_TARGET_CLONES_FLATTEN
 void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                   const Vec3<double>& w, const Vec3<double>& up,
                                   LiftWeightJacobian* jacobian) {
-  jacobian->setZero();
   constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
@@ -63,13 +79,13 @@ void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U
   const double* Ny = mesh.ny.data();
   const double* Nz = mesh.nz.data();
   const double* A = mesh.area.data();
-  const double up_w = up.dot(w);
-  auto skew = [](const Vec3<double>& v) {
-    Eigen::Matrix3d m;
-    m << 0, -v[2], v[1], v[2], 0, -v[0], -v[1], v[0], 0;
-    return m;
-  };
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  const double Uv[3] = {U[0], U[1], U[2]}, wv[3] = {w[0], w[1], w[2]};
+  const double upv[3] = {up[0], up[1], up[2]};
+  const double up_w = Dot(upv, wv);
+  double up_x_U[3];
+  Cross(upv, Uv, up_x_U);
+  // Rows lift_n (0-2) and lift_cn (3-5), columns U, w, up.
+  double F[6][9] = {};
   const int n = static_cast<int>(mesh.size());
   constexpr int kBlock = kStraddleBlock;
   double excess[kBlock];  // n_up^2 - D^2: negative inside the band
@@ -80,37 +96,54 @@ void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U
       if (!(excess[i] < 0.0)) [[likely]]
         continue;
       const int e = start + i;
-      const Vec3<double> c(cx[e], cy[e], cz[e]);
-      const Vec3<double> u = U + w.cross(c);
-      const Vec3<double> nv = u.cross(c);
-      const double s2 = u.squaredNorm(), n2 = nv.squaredNorm(), cc = c.squaredNorm();
+      const double c[3] = {cx[e], cy[e], cz[e]};
+      double wc[3], u[3], nv[3];
+      Cross(wv, c, wc);
+      for (int k = 0; k < 3; ++k) u[k] = Uv[k] + wc[k];
+      Cross(u, c, nv);
+      const double s2 = Dot(u, u), n2 = Dot(nv, nv), cc = Dot(c, c);
       if (!(n2 > r2 * cc * s2)) continue;  // no defined lift direction
-      const double n_up = nv.dot(up);
+      const double n_up = Dot(nv, upv);
       const double D2 = LiftStraddleWidth2(mesh, e, U, w, up);
       // The generic loop's exact tests: inside the band, with an up side or
       // a band of real width (where the weight is smooth through n_up = 0).
       if (!(n_up * n_up < D2) || !(n_up * n_up > r2 * n2 || D2 > r2 * n2)) continue;
       const double D = std::sqrt(D2);
       const double x = n_up / D;
-      const Vec3<double> G = (A[e] * s2 / std::sqrt(n2)) * nv;
-      const double up_c = up.dot(c), w_c = w.dot(c);
-      Eigen::Matrix<double, 1, 9> dn_up;
-      dn_up.segment<3>(0) = c.cross(up).transpose();
-      dn_up.segment<3>(3) = (c * up_c - cc * up).transpose();
-      dn_up.segment<3>(6) = nv.transpose();
-      const Vec3<double> N(Nx[e], Ny[e], Nz[e]);
-      Vec3<double> g = up.cross(U) + w * up_c + up * w_c - 2.0 * up_w * c;
-      g -= g.dot(N) * N;
-      Eigen::Matrix<double, 3, 9> dgrad;
-      dgrad.block<3, 3>(0, 0) = skew(up);
-      dgrad.block<3, 3>(0, 3) = up_c * I + up * c.transpose() - 2.0 * c * up.transpose();
-      dgrad.block<3, 3>(0, 6) = -skew(U) + w * c.transpose() + w_c * I - 2.0 * c * w.transpose();
-      // D = b sqrt(A) |g|, so dD = D g^T dgrad / |g|^2.
-      const Eigen::Matrix<double, 1, 9> dD = (D / g.squaredNorm()) * g.transpose() * dgrad;
-      const Eigen::Matrix<double, 1, 9> dr = (1.5 * (1.0 - x * x) / D) * (dn_up - x * dD);
-      jacobian->topRows<3>() += G * dr;
-      jacobian->bottomRows<3>() += c.cross(G) * dr;
+      const double up_c = Dot(upv, c), w_c = Dot(wv, c);
+      // g, projected on the cell's plane
+      const double Nv[3] = {Nx[e], Ny[e], Nz[e]};
+      double g[3];
+      for (int k = 0; k < 3; ++k)
+        g[k] = up_x_U[k] + wv[k] * up_c + upv[k] * w_c - 2.0 * up_w * c[k];
+      const double gN = Dot(g, Nv);
+      for (int k = 0; k < 3; ++k) g[k] -= gN * Nv[k];
+      const double g_up = Dot(g, upv), g_w = Dot(g, wv), g_c = Dot(g, c);
+      double g_x_up[3], U_x_g[3], c_x_up[3];
+      Cross(g, upv, g_x_up);
+      Cross(Uv, g, U_x_g);
+      Cross(c, upv, c_x_up);
+      // dr = (3/2 (1 - x^2) / D) (dn_up - x dD), dD = (D / |g|^2) g^T dgrad.
+      const double t = 1.5 * (1.0 - x * x) / D;
+      const double xd = x * D / Dot(g, g);
+      double dr[9];
+      for (int k = 0; k < 3; ++k) {
+        dr[k] = t * (c_x_up[k] - xd * g_x_up[k]);
+        dr[3 + k] =
+            t * (c[k] * up_c - cc * upv[k] - xd * (up_c * g[k] + g_up * c[k] - 2.0 * g_c * upv[k]));
+        dr[6 + k] = t * (nv[k] - xd * (U_x_g[k] + g_w * c[k] + w_c * g[k] - 2.0 * g_c * wv[k]));
+      }
+      // G = A |u|^2 n/|n| and c x G
+      const double kG = A[e] * s2 / std::sqrt(n2);
+      double G[6] = {kG * nv[0], kG * nv[1], kG * nv[2]};
+      Cross(c, G, G + 3);
+      for (int r = 0; r < 6; ++r) {
+        for (int j = 0; j < 9; ++j) F[r][j] += G[r] * dr[j];
+      }
     }
+  }
+  for (int r = 0; r < 6; ++r) {
+    for (int j = 0; j < 9; ++j) (*jacobian)(r, j) = F[r][j];
   }
 }
 
