@@ -201,24 +201,19 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
   double* f_rq = f_b + n;
   double* f_inv_n2 = f_rq + n;
   CellFactors<kCellAverageSign>(n, cx, cy, cz, A, Nx, Ny, Nz, U, w, up, f_kd, f_b, f_rq, f_inv_n2);
-  // drag
+  // The drag's sums (rows 0-5), then the lift's (rows 6-11): two loops, as
+  // their 82 sums in one spilled most of them to memory.
   double du0 = 0, du1 = 0, du2 = 0, dc0 = 0, dc1 = 0, dc2 = 0;
   double sa = 0, sac0 = 0, sac1 = 0, sac2 = 0;
   double uu00 = 0, uu01 = 0, uu02 = 0, uu11 = 0, uu12 = 0, uu22 = 0;
   double un[9] = {0};  // S(b u n^T) = -S(b u q^T)
   double aP00 = 0, aP01 = 0, aP02 = 0, aP11 = 0, aP12 = 0, aP22 = 0;
   double nn00 = 0, nn01 = 0, nn02 = 0, nn11 = 0, nn12 = 0, nn22 = 0;  // S(b n n^T)
-  // lift
-  double ln0 = 0, ln1 = 0, ln2 = 0, lc0 = 0, lc1 = 0, lc2 = 0;
-  double skc0 = 0, skc1 = 0, skc2 = 0, skcc0 = 0, skcc1 = 0, skcc2 = 0;
-  double kP00 = 0, kP01 = 0, kP02 = 0, kP11 = 0, kP12 = 0, kP22 = 0;
-  double nm[9] = {0}, ncm[9] = {0}, pm[9] = {0}, pcm[9] = {0};
   for (int e = 0; e < n; ++e) {
     const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
     const double ux = Ux + wy * c2 - wz * c1;
     const double uy = Uy + wz * c0 - wx * c2;
     const double uz = Uz + wx * c1 - wy * c0;
-    const double s2 = ux * ux + uy * uy + uz * uz;
     const double kd = f_kd[e], b = f_b[e];
     du0 += kd * ux;
     du1 += kd * uy;
@@ -247,15 +242,32 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
     nn11 += bn1 * ny;
     nn12 += bn1 * nz;
     nn22 += bn2 * nz;
+    const double nv[3] = {nx, ny, nz}, buv[3] = {bu0, bu1, bu2};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) un[3 * i + j] += buv[i] * nv[j];
+    }
     const double cc = c0 * c0 + c1 * c1 + c2 * c2;
-    const double P00 = cc - c0 * c0, P01 = -c0 * c1, P02 = -c0 * c2;
-    const double P11 = cc - c1 * c1, P12 = -c1 * c2, P22 = cc - c2 * c2;
-    aP00 += kd * P00;
-    aP01 += kd * P01;
-    aP02 += kd * P02;
-    aP11 += kd * P11;
-    aP12 += kd * P12;
-    aP22 += kd * P22;
+    aP00 += kd * (cc - c0 * c0);
+    aP01 -= kd * (c0 * c1);
+    aP02 -= kd * (c0 * c2);
+    aP11 += kd * (cc - c1 * c1);
+    aP12 -= kd * (c1 * c2);
+    aP22 += kd * (cc - c2 * c2);
+  }
+  double ln0 = 0, ln1 = 0, ln2 = 0, lc0 = 0, lc1 = 0, lc2 = 0;
+  double skc0 = 0, skc1 = 0, skc2 = 0, skcc0 = 0, skcc1 = 0, skcc2 = 0;
+  double kP00 = 0, kP01 = 0, kP02 = 0, kP11 = 0, kP12 = 0, kP22 = 0;
+  double nm[9] = {0}, ncm[9] = {0}, pm[9] = {0}, pcm[9] = {0};
+  for (int e = 0; e < n; ++e) {
+    const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
+    const double ux = Ux + wy * c2 - wz * c1;
+    const double uy = Uy + wz * c0 - wx * c2;
+    const double uz = Uz + wx * c1 - wy * c0;
+    const double s2 = ux * ux + uy * uy + uz * uz;
+    const double nx = uy * c2 - uz * c1;
+    const double ny = uz * c0 - ux * c2;
+    const double nz = ux * c1 - uy * c0;
+    const double cc = c0 * c0 + c1 * c1 + c2 * c2;
     const double rq = f_rq[e], inv_n2 = f_inv_n2[e];
     const double k = (A[e] * s2) * rq;
     const double alpha = 2.0 * A[e] * rq;
@@ -275,12 +287,11 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
     // c x m = -alpha n - beta c x (c x n) = gamma n, as n is orthogonal to
     // c: S(n (c x m)^T) is symmetric.
     const double gamma = beta * cc - alpha;
-    const double nv[3] = {nx, ny, nz}, pv[3] = {px, py, pz}, buv[3] = {bu0, bu1, bu2};
+    const double nv[3] = {nx, ny, nz}, pv[3] = {px, py, pz};
     const double mv[3] = {m0, m1, m2};
     const double gn[3] = {gamma * nx, gamma * ny, gamma * nz};
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
-        un[3 * i + j] += buv[i] * nv[j];
         nm[3 * i + j] += nv[i] * mv[j];
         if (j >= i) ncm[3 * i + j] += nv[i] * gn[j];
         pm[3 * i + j] += pv[i] * mv[j];
@@ -294,12 +305,12 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
     skcc0 += kcc * c0;
     skcc1 += kcc * c1;
     skcc2 += kcc * c2;
-    kP00 += k * P00;
-    kP01 += k * P01;
-    kP02 += k * P02;
-    kP11 += k * P11;
-    kP12 += k * P12;
-    kP22 += k * P22;
+    kP00 += k * (cc - c0 * c0);
+    kP01 -= k * (c0 * c1);
+    kP02 -= k * (c0 * c2);
+    kP11 += k * (cc - c1 * c1);
+    kP12 -= k * (c1 * c2);
+    kP22 += k * (cc - c2 * c2);
   }
   sums->drag_u += Vec3<double>(du0, du1, du2);
   sums->drag_cu += Vec3<double>(dc0, dc1, dc2);
