@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "aerofit/core/element_jacobian.h"
 #include "target_clones.h"
@@ -51,9 +52,8 @@ static inline void StraddleExcess(const ElementMesh& mesh, int start, int count,
 //   g^T dgrad = [(g x up)^T, (up . c) g^T + (g . up) c^T - 2 (g . c) up^T,
 //                (U x g)^T + (g . w) c^T + (w . c) g^T - 2 (g . c) w^T]
 // (g is orthogonal to N, so the projection's derivative drops out).
-// The band test is one vectorised pass over a block of cells; the few
-// cells inside then do the rest, in scalars (3-vectors as plain arrays:
-// the small fixed-size products cost more than the arithmetic in Eigen).
+// The band test is one vectorised pass over the cells; the few cells inside
+// then do the rest, in one more vectorised loop over their list.
 namespace {
 
 inline void Cross(const double* a, const double* b, double* out) {
@@ -79,71 +79,81 @@ void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U
   const double* Ny = mesh.ny.data();
   const double* Nz = mesh.nz.data();
   const double* A = mesh.area.data();
+  const int n = static_cast<int>(mesh.size());
+  // The cells in the band, listed without a branch per cell.
+  std::vector<int> band(static_cast<size_t>(n) + 1);
+  int in_band = 0;
+  {
+    constexpr int kBlock = kStraddleBlock;
+    double excess[kBlock];  // n_up^2 - D^2: negative inside the band
+    for (int start = 0; start < n; start += kBlock) {
+      const int count = std::min(kBlock, n - start);
+      StraddleExcess(mesh, start, count, U, w, up, excess);
+      for (int i = 0; i < count; ++i) {
+        band[in_band] = start + i;
+        in_band += excess[i] < 0.0;
+      }
+    }
+  }
   const double Uv[3] = {U[0], U[1], U[2]}, wv[3] = {w[0], w[1], w[2]};
   const double upv[3] = {up[0], up[1], up[2]};
   const double up_w = Dot(upv, wv);
   double up_x_U[3];
   Cross(upv, Uv, up_x_U);
-  // Rows lift_n (0-2) and lift_cn (3-5), columns U, w, up.
+  const StraddleGradient<double> grad(U, w, up);
+  // Rows lift_n (0-2) and lift_cn (3-5), columns U, w, up. The listed cells
+  // in one loop without branches, which vectorises (gathers): a cell that
+  // fails the generic loop's tests adds zero.
   double F[6][9] = {};
-  const int n = static_cast<int>(mesh.size());
-  constexpr int kBlock = kStraddleBlock;
-  double excess[kBlock];  // n_up^2 - D^2: negative inside the band
-  for (int start = 0; start < n; start += kBlock) {
-    const int count = std::min(kBlock, n - start);
-    StraddleExcess(mesh, start, count, U, w, up, excess);
-    for (int i = 0; i < count; ++i) {
-      if (!(excess[i] < 0.0)) [[likely]]
-        continue;
-      const int e = start + i;
-      const double c[3] = {cx[e], cy[e], cz[e]};
-      double wc[3], u[3], nv[3];
-      Cross(wv, c, wc);
-      for (int k = 0; k < 3; ++k) u[k] = Uv[k] + wc[k];
-      Cross(u, c, nv);
-      const double s2 = Dot(u, u), n2 = Dot(nv, nv), cc = Dot(c, c);
-      if (!(n2 > r2 * cc * s2)) continue;  // no defined lift direction
-      const double n_up = Dot(nv, upv);
-      const double D2 = LiftStraddleWidth2(mesh, e, U, w, up);
-      // The generic loop's exact tests: inside the band, with an up side or
-      // a band of real width (where the weight is smooth through n_up = 0).
-      if (!(n_up * n_up < D2) || !(n_up * n_up > r2 * n2 || D2 > r2 * n2)) continue;
-      const double D = std::sqrt(D2);
-      const double x = n_up / D;
-      const double up_c = Dot(upv, c), w_c = Dot(wv, c);
-      // g, projected on the cell's plane
-      const double Nv[3] = {Nx[e], Ny[e], Nz[e]};
-      double g[3];
-      for (int k = 0; k < 3; ++k)
-        g[k] = up_x_U[k] + wv[k] * up_c + upv[k] * w_c - 2.0 * up_w * c[k];
-      const double gN = Dot(g, Nv);
-      for (int k = 0; k < 3; ++k) g[k] -= gN * Nv[k];
-      const double g_up = Dot(g, upv), g_w = Dot(g, wv), g_c = Dot(g, c);
-      double g_x_up[3], U_x_g[3], c_x_up[3];
-      Cross(g, upv, g_x_up);
-      Cross(Uv, g, U_x_g);
-      Cross(c, upv, c_x_up);
-      // dr = (3/2 (1 - x^2) / D) (dn_up - x dD), dD = (D / |g|^2) g^T dgrad.
-      const double t = 1.5 * (1.0 - x * x) / D;
-      const double xd = x * D / Dot(g, g);
-      double dr[9];
-      for (int k = 0; k < 3; ++k) {
-        dr[k] = t * (c_x_up[k] - xd * g_x_up[k]);
-        dr[3 + k] =
-            t * (c[k] * up_c - cc * upv[k] - xd * (up_c * g[k] + g_up * c[k] - 2.0 * g_c * upv[k]));
-        dr[6 + k] = t * (nv[k] - xd * (U_x_g[k] + g_w * c[k] + w_c * g[k] - 2.0 * g_c * wv[k]));
-      }
-      // G = A |u|^2 n/|n| and c x G
-      const double kG = A[e] * s2 / std::sqrt(n2);
-      double G[6] = {kG * nv[0], kG * nv[1], kG * nv[2]};
-      Cross(c, G, G + 3);
-      for (int r = 0; r < 6; ++r) {
-        for (int j = 0; j < 9; ++j) F[r][j] += G[r] * dr[j];
-      }
+  for (int j = 0; j < in_band; ++j) {
+    const int e = band[j];
+    const double c[3] = {cx[e], cy[e], cz[e]};
+    double wc[3], u[3], nv[3];
+    Cross(wv, c, wc);
+    for (int k = 0; k < 3; ++k) u[k] = Uv[k] + wc[k];
+    Cross(u, c, nv);
+    const double s2 = Dot(u, u), n2 = Dot(nv, nv), cc = Dot(c, c);
+    const double n_up = Dot(nv, upv);
+    const double nup2 = n_up * n_up;
+    const double D2 = grad.Width2(c[0], c[1], c[2], Nx[e], Ny[e], Nz[e], A[e]);
+    // The generic loop's exact tests: a defined lift direction, inside the
+    // band, with an up side or a band of real width (where the weight is
+    // smooth through n_up = 0).
+    const bool counts = (n2 > r2 * cc * s2) & (nup2 < D2) & ((nup2 > r2 * n2) | (D2 > r2 * n2));
+    const double D = std::sqrt(counts ? D2 : 1.0);
+    const double x = n_up / D;
+    const double up_c = Dot(upv, c), w_c = Dot(wv, c);
+    // g, projected on the cell's plane
+    const double Nv[3] = {Nx[e], Ny[e], Nz[e]};
+    double g[3];
+    for (int k = 0; k < 3; ++k) g[k] = up_x_U[k] + wv[k] * up_c + upv[k] * w_c - 2.0 * up_w * c[k];
+    const double gN = Dot(g, Nv);
+    for (int k = 0; k < 3; ++k) g[k] -= gN * Nv[k];
+    const double g_up = Dot(g, upv), g_w = Dot(g, wv), g_c = Dot(g, c), gg = Dot(g, g);
+    double g_x_up[3], U_x_g[3], c_x_up[3];
+    Cross(g, upv, g_x_up);
+    Cross(Uv, g, U_x_g);
+    Cross(c, upv, c_x_up);
+    // dr = (3/2 (1 - x^2) / D) (dn_up - x dD), dD = (D / |g|^2) g^T dgrad.
+    const double t = counts ? 1.5 * (1.0 - x * x) / D : 0.0;
+    const double xd = x * D / (counts ? gg : 1.0);
+    double dr[9];
+    for (int k = 0; k < 3; ++k) {
+      dr[k] = t * (c_x_up[k] - xd * g_x_up[k]);
+      dr[3 + k] =
+          t * (c[k] * up_c - cc * upv[k] - xd * (up_c * g[k] + g_up * c[k] - 2.0 * g_c * upv[k]));
+      dr[6 + k] = t * (nv[k] - xd * (U_x_g[k] + g_w * c[k] + w_c * g[k] - 2.0 * g_c * wv[k]));
+    }
+    // G = A |u|^2 n/|n| and c x G
+    const double kG = A[e] * s2 / std::sqrt(counts ? n2 : 1.0);
+    double G[6] = {kG * nv[0], kG * nv[1], kG * nv[2]};
+    Cross(c, G, G + 3);
+    for (int r = 0; r < 6; ++r) {
+      for (int k = 0; k < 9; ++k) F[r][k] += G[r] * dr[k];
     }
   }
   for (int r = 0; r < 6; ++r) {
-    for (int j = 0; j < 9; ++j) (*jacobian)(r, j) = F[r][j];
+    for (int k = 0; k < 9; ++k) (*jacobian)(r, k) = F[r][k];
   }
 }
 
