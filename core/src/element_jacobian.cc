@@ -4,9 +4,11 @@
 #include "aerofit/core/element_jacobian.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
-#include <vector>
+#include <memory>
 
+#include "lift_weight_band.h"
 #include "target_clones.h"
 
 namespace aerofit {
@@ -122,9 +124,13 @@ inline void DragJacobian(const ElementMesh& mesh, const Vec3<double>& U, const V
 }
 
 // The first pass of DragLiftJacobian: each cell's square roots and
-// divisions, A |u|, b = A/|u|, the weight over |n| rq and 1/|n|^2 (values
-// as LiftWeightOverNorm's). In a loop of their own their latency overlaps
-// across cells; inside the long accumulating loop they stalled it. The
+// division, A |u|, b = A/|u|, from the weight over |n| rq and 1/|n|^2 the
+// lift factors k = A |u|^2 rq, alpha = 2 A rq, beta = k/|n|^2, and with
+// the cell-average sign n_up^2 - D^2 (negative inside the band). In a loop
+// of their own their latency overlaps across cells; inside the long
+// accumulating loop they stalled it. With t = |n| max(D, |n_up|) (t = |n|
+// for the plain sign) one division r = 1/(|u| t) gives both 1/|u| = r t
+// and q = 1/t = r |u|, from which rq is LiftWeightOverNorm's formula. The
 // arguments are __restrict: the stores cannot touch the mesh, so that the
 // loop vectorises without run-time alias checks.
 template <bool kCellAverageSign>
@@ -133,7 +139,8 @@ inline void CellFactors(int n, const double* __restrict cx, const double* __rest
                         const double* __restrict Nx, const double* __restrict Ny,
                         const double* __restrict Nz, const Vec3<double>& U, const Vec3<double>& w,
                         const Vec3<double>& up, double* __restrict f_kd, double* __restrict f_b,
-                        double* __restrict f_rq, double* __restrict f_inv_n2) {
+                        double* __restrict f_k, double* __restrict f_alpha,
+                        double* __restrict f_beta, double* __restrict f_excess) {
   const double Ux = U[0], Uy = U[1], Uz = U[2];
   const double wx = w[0], wy = w[1], wz = w[2];
   const double upx = up[0], upy = up[1], upz = up[2];
@@ -147,44 +154,56 @@ inline void CellFactors(int n, const double* __restrict cx, const double* __rest
     const double s2 = ux * ux + uy * uy + uz * uz;
     const double s = std::sqrt(s2);
     f_kd[e] = A[e] * s;
-    f_b[e] = s2 > 0 ? A[e] / (s > 0 ? s : 1.0) : 0.0;
     const double nx = uy * c2 - uz * c1;
     const double ny = uz * c0 - ux * c2;
     const double nz = ux * c1 - uy * c0;
     const double cc = c0 * c0 + c1 * c1 + c2 * c2;
-    // The lift weight over |n| (LiftWeightOverNorm), and 1/|n|^2.
     const double n2 = nx * nx + ny * ny + nz * nz;
     const double n_up = nx * upx + ny * upy + nz * upz;
     const double nup2 = n_up * n_up;
     const bool has_direction = n2 > (r2 * cc) * s2;
     const bool has_up_side = nup2 > r2 * n2;
+    bool has_lift;
+    double band;  // max(D^2, n_up^2), or 1 for the plain sign
     if constexpr (kCellAverageSign) {
       const double D2 = grad.Width2(c0, c1, c2, Nx[e], Ny[e], Nz[e], A[e]);
       const bool inside = nup2 < D2;
-      const bool has_lift = has_direction & (has_up_side | (inside & (D2 > r2 * n2)));
-      const double band = inside ? D2 : nup2;
-      const double q = 1.0 / std::sqrt(has_lift ? n2 * band : 1.0);
-      const double x2 = nup2 * n2 * (q * q);
-      f_rq[e] = has_lift ? n_up * q * (1.5 - 0.5 * x2) : 0.0;
-      f_inv_n2[e] = (q * q) * band;
+      has_lift = has_direction & (has_up_side | (inside & (D2 > r2 * n2)));
+      band = inside ? D2 : nup2;
+      f_excess[e] = nup2 - D2;
     } else {
-      const bool has_lift = has_direction & has_up_side;
-      const double q = 1.0 / std::sqrt(has_lift ? n2 : 1.0);
-      f_rq[e] = has_lift ? (n_up < 0 ? -q : q) : 0.0;
-      f_inv_n2[e] = q * q;
+      has_lift = has_direction & has_up_side;
+      band = 1.0;
     }
+    // has_lift implies |u| > 0
+    const double t = std::sqrt(has_lift ? n2 * band : 1.0);
+    const double r = 1.0 / ((s > 0 ? s : 1.0) * t);
+    f_b[e] = s2 > 0 ? A[e] * (r * t) : 0.0;
+    const double q = r * s;
+    double rq;
+    if constexpr (kCellAverageSign) {
+      const double x2 = nup2 * n2 * (q * q);
+      rq = has_lift ? n_up * q * (1.5 - 0.5 * x2) : 0.0;
+    } else {
+      rq = has_lift ? (n_up < 0 ? -q : q) : 0.0;
+    }
+    const double k = (A[e] * s2) * rq;
+    f_k[e] = k;
+    f_alpha[e] = 2.0 * A[e] * rq;
+    f_beta[e] = k * ((q * q) * band);
   }
 }
 
-// For prism cells: drag and lift and all 12 rows in one pass (u, |u|, n =
-// u x c = -q and P computed once), the lift weight held constant. Values as
-// the double loop computes them (element_loops.h): the weight over |n| with
-// one square root and one division (LiftWeightOverNorm), from which 1/|n|^2
-// follows as q^2 max(D^2, n_up^2) without another division.
+// For prism cells: drag and lift and all 12 rows (the drag's q = c x u is
+// -n), the lift weight held constant: the cells' factors (CellFactors),
+// then the drag's sums and the lift's in a loop each. The values follow the
+// double loop's formulas (element_loops.h), to rounding. With
+// `weight_jacobian` (cell-average sign) also the weight's derivative, for
+// the band's cells as CellFactors found them.
 template <bool kCellAverageSign>
 inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, const Vec3<double>& w,
                              const Vec3<double>& up, ElementSums<double>* sums,
-                             ElementJacobian* jacobian) {
+                             ElementJacobian* jacobian, LiftWeightJacobian* weight_jacobian) {
   const double* cx = mesh.cx.data();
   const double* cy = mesh.cy.data();
   const double* cz = mesh.cz.data();
@@ -195,12 +214,34 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
   const int n = static_cast<int>(mesh.size());
   const double Ux = U[0], Uy = U[1], Uz = U[2];
   const double wx = w[0], wy = w[1], wz = w[2];
-  std::vector<double> factors(4 * static_cast<size_t>(n));
-  double* f_kd = factors.data();
+  auto factors = std::make_unique_for_overwrite<double[]>(6 * static_cast<size_t>(n));
+  double* f_kd = factors.get();
   double* f_b = f_kd + n;
-  double* f_rq = f_b + n;
-  double* f_inv_n2 = f_rq + n;
-  CellFactors<kCellAverageSign>(n, cx, cy, cz, A, Nx, Ny, Nz, U, w, up, f_kd, f_b, f_rq, f_inv_n2);
+  double* f_k = f_b + n;
+  double* f_alpha = f_k + n;
+  double* f_beta = f_alpha + n;
+  double* f_excess = f_beta + n;
+  CellFactors<kCellAverageSign>(n, cx, cy, cz, A, Nx, Ny, Nz, U, w, up, f_kd, f_b, f_k, f_alpha,
+                                f_beta, f_excess);
+  if (kCellAverageSign && weight_jacobian != nullptr) {
+    // The cells in the band, listed without a branch per cell, in chunks
+    // of 8 that mostly hold none.
+    auto band = std::make_unique_for_overwrite<int[]>(static_cast<size_t>(n) + 1);
+    int in_band = 0;
+    for (int start = 0; start < n; start += 8) {
+      const int end = std::min(start + 8, n);
+      bool any = false;
+      for (int e = start; e < end; ++e) any |= f_excess[e] < 0.0;
+      if (!any) continue;
+      for (int e = start; e < end; ++e) {
+        band[in_band] = e;
+        in_band += f_excess[e] < 0.0;
+      }
+    }
+    weight_jacobian->setZero();
+    lift_weight_band::AccumulateBandWeightJacobian(mesh, U, w, up, band.get(), in_band,
+                                                   weight_jacobian);
+  }
   // The drag's sums (rows 0-5), then the lift's (rows 6-11): two loops, as
   // their 82 sums in one spilled most of them to memory.
   double du0 = 0, du1 = 0, du2 = 0, dc0 = 0, dc1 = 0, dc2 = 0;
@@ -263,15 +304,11 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
     const double ux = Ux + wy * c2 - wz * c1;
     const double uy = Uy + wz * c0 - wx * c2;
     const double uz = Uz + wx * c1 - wy * c0;
-    const double s2 = ux * ux + uy * uy + uz * uz;
     const double nx = uy * c2 - uz * c1;
     const double ny = uz * c0 - ux * c2;
     const double nz = ux * c1 - uy * c0;
     const double cc = c0 * c0 + c1 * c1 + c2 * c2;
-    const double rq = f_rq[e], inv_n2 = f_inv_n2[e];
-    const double k = (A[e] * s2) * rq;
-    const double alpha = 2.0 * A[e] * rq;
-    const double beta = k * inv_n2;
+    const double k = f_k[e], alpha = f_alpha[e], beta = f_beta[e];
     const double px = c1 * nz - c2 * ny;
     const double py = c2 * nx - c0 * nz;
     const double pz = c0 * ny - c1 * nx;
@@ -346,13 +383,13 @@ AEROFIT_TARGET_CLONES_FLATTEN
 void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                 const Vec3<double>& w, const Vec3<double>& up, bool with_lift,
                                 LiftSign lift_sign, ElementSums<double>* sums,
-                                ElementJacobian* jacobian) {
+                                ElementJacobian* jacobian, LiftWeightJacobian* weight_jacobian) {
   if (!with_lift) {
     DragJacobian(mesh, U, w, sums, jacobian);
   } else if (lift_sign == LiftSign::kCellAverage) {
-    DragLiftJacobian<true>(mesh, U, w, up, sums, jacobian);
+    DragLiftJacobian<true>(mesh, U, w, up, sums, jacobian, weight_jacobian);
   } else {
-    DragLiftJacobian<false>(mesh, U, w, up, sums, jacobian);
+    DragLiftJacobian<false>(mesh, U, w, up, sums, jacobian, nullptr);
   }
 }
 

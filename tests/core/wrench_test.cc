@@ -94,14 +94,20 @@ TEST(Wrench, JacobianMatchesCentralDifferencesOfTheDoubleLoop) {
     SCOPED_TRACE(LiftSignName(sign));
     ElementSums<double> sd;
     ElementJacobian J;
-    AccumulateElementsJacobian(s.body.mesh, U, w, up, true, sign, &sd, &J);
+    // The weight's derivative as the Jacobian pass gives it (the Jets' path,
+    // which finds the band on its way) and on its own.
+    LiftWeightJacobian F_with_J = LiftWeightJacobian::Constant(-1.0);
+    AccumulateElementsJacobian(s.body.mesh, U, w, up, true, sign, &sd, &J, &F_with_J);
     Eigen::Matrix<double, 12, 9> full = Eigen::Matrix<double, 12, 9>::Zero();
     full.leftCols<6>() = J;
     if (sign == LiftSign::kCellAverage) {
       LiftWeightJacobian F;
       AccumulateLiftWeightJacobian(s.body.mesh, U, w, up, &F);
       EXPECT_GT(F.norm(), 0.0) << "no cell on the flip line";
+      EXPECT_LE((F_with_J - F).norm(), 1e-12 * F.norm());
       full.bottomRows<6>() += F;
+    } else {
+      EXPECT_EQ(F_with_J, LiftWeightJacobian::Constant(-1.0)) << "no weight derivative to give";
     }
     auto sums = [&](const Vec3<double>& u, const Vec3<double>& ww, const Vec3<double>& z) {
       ElementSums<double> r;

@@ -25,12 +25,16 @@ namespace aerofit {
 // (docs/MODEL_NOTES.md, "Jets through the element loop"), so its cost does
 // not grow with the number of derivatives a Jet carries. It holds each
 // cell's lift weight (its sign, or its cell-average weight) constant; the
-// weight's own derivative is AccumulateLiftWeightJacobian's.
+// weight's own derivative is AccumulateLiftWeightJacobian's, which this
+// also gives in `weight_jacobian` (if not null, with the cell-average
+// sign) from the same pass over the cells.
 using ElementJacobian = Eigen::Matrix<double, 12, 6>;
+using LiftWeightJacobian = Eigen::Matrix<double, 6, 9>;
 void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                 const Vec3<double>& w, const Vec3<double>& up, bool with_lift,
                                 LiftSign lift_sign, ElementSums<double>* sums,
-                                ElementJacobian* jacobian);
+                                ElementJacobian* jacobian,
+                                LiftWeightJacobian* weight_jacobian = nullptr);
 
 // The derivative of the cell-average weights (LiftSign::kCellAverage): for
 // each prism cell within the band |n_up| < D of its flip line
@@ -40,7 +44,6 @@ void AccumulateElementsJacobian(const ElementMesh& mesh, const Vec3<double>& U,
 // depends on the orientation through up as well (docs/MODEL_NOTES.md, "A
 // cell on the flip line"). Few cells are in the band; one cheap vectorised
 // pass over all finds them.
-using LiftWeightJacobian = Eigen::Matrix<double, 6, 9>;
 void AccumulateLiftWeightJacobian(const ElementMesh& mesh, const Vec3<double>& U,
                                   const Vec3<double>& w, const Vec3<double>& up,
                                   LiftWeightJacobian* jacobian);
@@ -70,7 +73,9 @@ inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U, const Vec3
     const Vec3<double> Ud = ValueOf(U), wd = ValueOf(w), upd = ValueOf(up);
     ElementSums<double> sd;
     ElementJacobian J;
-    AccumulateElementsJacobian(mesh, Ud, wd, upd, with_lift, lift_sign, &sd, &J);
+    LiftWeightJacobian F;
+    AccumulateElementsJacobian(mesh, Ud, wd, upd, with_lift, lift_sign, &sd, &J,
+                               weights_vary ? &F : nullptr);
     Eigen::Matrix<double, 6, N> din(6, U[0].v.size());
     for (int i = 0; i < 3; ++i) {
       din.row(i) = U[i].v.transpose();
@@ -78,8 +83,6 @@ inline void ElementSumsFor(const ElementMesh& mesh, const Vec3<T>& U, const Vec3
     }
     Eigen::Matrix<double, 12, N> dout = J * din;
     if (weights_vary) {
-      LiftWeightJacobian F;
-      AccumulateLiftWeightJacobian(mesh, Ud, wd, upd, &F);
       Eigen::Matrix<double, 9, N> din9(9, U[0].v.size());
       din9.template topRows<6>() = din;
       for (int i = 0; i < 3; ++i) din9.row(6 + i) = up[i].v.transpose();
