@@ -295,10 +295,11 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
     aP12 -= kd * (c1 * c2);
     aP22 += kd * (cc - c2 * c2);
   }
+  // The lift's sums in two loops as well (51 sums in one).
   double ln0 = 0, ln1 = 0, ln2 = 0, lc0 = 0, lc1 = 0, lc2 = 0;
   double skc0 = 0, skc1 = 0, skc2 = 0, skcc0 = 0, skcc1 = 0, skcc2 = 0;
   double kP00 = 0, kP01 = 0, kP02 = 0, kP11 = 0, kP12 = 0, kP22 = 0;
-  double nm[9] = {0}, ncm[9] = {0}, pm[9] = {0}, pcm[9] = {0};
+  double ncm00 = 0, ncm01 = 0, ncm02 = 0, ncm11 = 0, ncm12 = 0, ncm22 = 0;
   for (int e = 0; e < n; ++e) {
     const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
     const double ux = Ux + wy * c2 - wz * c1;
@@ -308,33 +309,23 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
     const double ny = uz * c0 - ux * c2;
     const double nz = ux * c1 - uy * c0;
     const double cc = c0 * c0 + c1 * c1 + c2 * c2;
-    const double k = f_k[e], alpha = f_alpha[e], beta = f_beta[e];
-    const double px = c1 * nz - c2 * ny;
-    const double py = c2 * nx - c0 * nz;
-    const double pz = c0 * ny - c1 * nx;
+    const double k = f_k[e];
     ln0 += k * nx;
     ln1 += k * ny;
     ln2 += k * nz;
-    lc0 += k * px;
-    lc1 += k * py;
-    lc2 += k * pz;
-    const double m0 = alpha * ux - beta * px;
-    const double m1 = alpha * uy - beta * py;
-    const double m2 = alpha * uz - beta * pz;
+    lc0 += k * (c1 * nz - c2 * ny);
+    lc1 += k * (c2 * nx - c0 * nz);
+    lc2 += k * (c0 * ny - c1 * nx);
     // c x m = -alpha n - beta c x (c x n) = gamma n, as n is orthogonal to
     // c: S(n (c x m)^T) is symmetric.
-    const double gamma = beta * cc - alpha;
-    const double nv[3] = {nx, ny, nz}, pv[3] = {px, py, pz};
-    const double mv[3] = {m0, m1, m2};
-    const double gn[3] = {gamma * nx, gamma * ny, gamma * nz};
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        nm[3 * i + j] += nv[i] * mv[j];
-        if (j >= i) ncm[3 * i + j] += nv[i] * gn[j];
-        pm[3 * i + j] += pv[i] * mv[j];
-        pcm[3 * i + j] += pv[i] * gn[j];
-      }
-    }
+    const double gamma = f_beta[e] * cc - f_alpha[e];
+    const double gn0 = gamma * nx, gn1 = gamma * ny, gn2 = gamma * nz;
+    ncm00 += nx * gn0;
+    ncm01 += nx * gn1;
+    ncm02 += nx * gn2;
+    ncm11 += ny * gn1;
+    ncm12 += ny * gn2;
+    ncm22 += nz * gn2;
     skc0 += k * c0;
     skc1 += k * c1;
     skc2 += k * c2;
@@ -348,6 +339,35 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
     kP11 += k * (cc - c1 * c1);
     kP12 -= k * (c1 * c2);
     kP22 += k * (cc - c2 * c2);
+  }
+  double nm[9] = {0}, pm[9] = {0}, pcm[9] = {0};
+  for (int e = 0; e < n; ++e) {
+    const double c0 = cx[e], c1 = cy[e], c2 = cz[e];
+    const double ux = Ux + wy * c2 - wz * c1;
+    const double uy = Uy + wz * c0 - wx * c2;
+    const double uz = Uz + wx * c1 - wy * c0;
+    const double nx = uy * c2 - uz * c1;
+    const double ny = uz * c0 - ux * c2;
+    const double nz = ux * c1 - uy * c0;
+    const double cc = c0 * c0 + c1 * c1 + c2 * c2;
+    const double alpha = f_alpha[e], beta = f_beta[e];
+    const double px = c1 * nz - c2 * ny;
+    const double py = c2 * nx - c0 * nz;
+    const double pz = c0 * ny - c1 * nx;
+    const double m0 = alpha * ux - beta * px;
+    const double m1 = alpha * uy - beta * py;
+    const double m2 = alpha * uz - beta * pz;
+    const double gamma = beta * cc - alpha;
+    const double nv[3] = {nx, ny, nz}, pv[3] = {px, py, pz};
+    const double mv[3] = {m0, m1, m2};
+    const double gn[3] = {gamma * nx, gamma * ny, gamma * nz};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        nm[3 * i + j] += nv[i] * mv[j];
+        pm[3 * i + j] += pv[i] * mv[j];
+        pcm[3 * i + j] += pv[i] * gn[j];
+      }
+    }
   }
   sums->drag_u += Vec3<double>(du0, du1, du2);
   sums->drag_cu += Vec3<double>(dc0, dc1, dc2);
@@ -365,7 +385,7 @@ inline void DragLiftJacobian(const ElementMesh& mesh, const Vec3<double>& U, con
   jacobian->block<3, 3>(3, 3) = SaP + Sqq;
   Eigen::Matrix3d Snm, Sncm, Spm, Spcm, SkP;
   Snm = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(nm);
-  Sncm << ncm[0], ncm[1], ncm[2], ncm[1], ncm[4], ncm[5], ncm[2], ncm[5], ncm[8];
+  Sncm << ncm00, ncm01, ncm02, ncm01, ncm11, ncm12, ncm02, ncm12, ncm22;
   Spm = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pm);
   Spcm = Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(pcm);
   SkP << kP00, kP01, kP02, kP01, kP11, kP12, kP02, kP12, kP22;
