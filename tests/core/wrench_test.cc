@@ -66,6 +66,19 @@ TEST(Wrench, JetFastPathEqualsGenericLoopForDiscCells) {
   EXPECT_GE(straddled, 15) << "of 20 trials";
 }
 
+// 35 cells: the band is listed in chunks of 8, and the last chunk is short.
+TEST(Wrench, JetFastPathEqualsGenericLoopForACoarseDisc) {
+  int straddled = 0;
+  CompareFastAndGeneric(testing::ScenarioFromJson(R"({
+    "format": "aerofit.scenario/1",
+    "body": {"kind": "disc", "radius": 0.13, "thickness": 0.025, "mass": 0.038,
+             "rings": 5, "sectors": 7},
+    "coefficients": {"cd": 0.03, "cl": 0.085},
+    "launch": {"speed": 7, "pitch_deg": 11, "height": 1}})"),
+                        3, &straddled);
+  EXPECT_GE(straddled, 10) << "of 20 trials";
+}
+
 TEST(Wrench, JetFastPathEqualsGenericLoopForSurfacePatches) {
   int straddled = 0;
   CompareFastAndGeneric(testing::ScenarioFromJson(R"({
