@@ -109,10 +109,13 @@ class SpinPriorResidual {
     } else if (p2 <= 1e-12 * a * a && a < 0.0) {
       *tilt_across = T(std::numbers::pi);
       *tilt_gyro = T(0.0);
+    } else if (p2 <= 1e-12 * a * a) {
+      const T scale = T(1.0) / along;
+      *tilt_across = across * scale;
+      *tilt_gyro = gyro * scale;
     } else {
-      const T scale = p2 <= 1e-12 * a * a ? T(1.0) / along
-                                          : atan2(sqrt(gyro * gyro + across * across), along) /
-                                                sqrt(gyro * gyro + across * across);
+      const T p = sqrt(gyro * gyro + across * across);
+      const T scale = atan2(p, along) / p;
       *tilt_across = across * scale;
       *tilt_gyro = gyro * scale;
     }
