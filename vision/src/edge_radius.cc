@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 namespace aerofit {
 namespace {
@@ -19,9 +21,20 @@ constexpr double kCalibration = 2.0;
 // Discretisation, the ball's shading at the rim and the like.
 constexpr double kFloorPx = 0.05;
 
+// Compiled for AVX-512, AVX2 and baseline x86-64, the CPU's chosen at load
+// time. The file is compiled without contraction of a multiply and an add
+// into an FMA (-ffp-contract=off, vision/CMakeLists.txt; AVX-512 has FMA),
+// so each target computes the same doubles.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(AEROFIT_NO_TARGET_CLONES) && !defined(__SANITIZE_ADDRESS__)
+#define AEROFIT_EDGE_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define AEROFIT_EDGE_CLONES
+#endif
+
 // The profile's shape: sqrt(h^2 - x^2) convolved with a Gaussian of variance
-// 1/12 + 1/12 px^2 (nine nodes).
-double Shape(double x, double h) {
+// 1/12 + 1/12 px^2 (nine nodes: offset g, weight w).
+const std::array<std::pair<double, double>, 9>& ShapeNodes() {
   static const std::array<std::pair<double, double>, 9> nodes = [] {
     std::array<std::pair<double, double>, 9> n{};
     const double sigma = std::sqrt(1.0 / 6.0);
@@ -34,17 +47,48 @@ double Shape(double x, double h) {
     for (auto& e : n) e.second /= sum;
     return n;
   }();
-  double m = 0;
-  for (const auto& [g, w] : nodes) {
-    const double d = h * h - (x - g) * (x - g);
-    if (d > 0) m += w * std::sqrt(d);
+  return nodes;
+}
+
+// GCC's and Clang's vector extension: 8 doubles, which each target splits
+// into the vectors it has.
+typedef double Lanes __attribute__((vector_size(64)));
+constexpr int kLanes = sizeof(Lanes) / sizeof(double);
+
+// out[j] = kBinPx * Shape(centre[j] - s0, h) for j < n, where
+//   Shape(x, h) = sum over the nodes of w sqrt(h^2 - (x - g)^2), the terms
+//   with h^2 - (x - g)^2 <= 0 (or NaN) left out,
+// 8 bins at a time and without branches: a left-out term adds +0 here,
+// which leaves the (non-negative) sum as it was, and the rest are the same
+// operations in the same order, so every bit is that of the sum term by
+// term. `centre` holds n rounded up to a multiple of kLanes values.
+AEROFIT_EDGE_CLONES
+void ShapeBins(const double* centre, int n, double s0, double h, double* out) {
+  const auto& nodes = ShapeNodes();
+  const double hh = h * h;
+  const Lanes zero = {};
+  for (int j = 0; j < n; j += kLanes) {
+    Lanes x;
+    std::memcpy(&x, centre + j, sizeof x);
+    x = x - s0;
+    Lanes m = zero;
+    for (const auto& [g, w] : nodes) {
+      const Lanes t = x - g;
+      const Lanes d = hh - t * t;
+      const Lanes pos = d > zero ? d : zero;
+      Lanes root;
+      for (int l = 0; l < kLanes; ++l) root[l] = std::sqrt(pos[l]);
+      m += w * root;
+    }
+    m = kBinPx * m;
+    std::memcpy(out + j, &m, sizeof(double) * std::min(kLanes, n - j));
   }
-  return m;
 }
 
 struct Profile {
   double s_lo = 0;
-  Eigen::VectorXd b;  // coverage per bin
+  Eigen::VectorXd b;            // coverage per bin
+  std::vector<double> centres;  // of the bins, padded to a multiple of kLanes
   double Centre(int j) const { return s_lo + (j + 0.5) * kBinPx; }
 };
 
@@ -52,7 +96,7 @@ struct Profile {
 Eigen::VectorXd Residual(const Profile& p, double s0, double h, double* k_out) {
   const int n = static_cast<int>(p.b.size());
   Eigen::VectorXd m(n);
-  for (int j = 0; j < n; ++j) m[j] = kBinPx * Shape(p.Centre(j) - s0, h);
+  ShapeBins(p.centres.data(), n, s0, h, m.data());
   const double mm = m.squaredNorm();
   const double k = mm > 0 ? m.dot(p.b) / mm : 0.0;
   if (k_out) *k_out = k;
@@ -77,6 +121,8 @@ EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen:
   const int bins = static_cast<int>(std::ceil((s_max + 0.5 + kBinPx - p.s_lo) / kBinPx));
   if (bins < 12 || bins > 20000) return out;
   p.b = Eigen::VectorXd::Zero(bins);
+  p.centres.resize((bins + kLanes - 1) / kLanes * kLanes);
+  for (int j = 0; j < static_cast<int>(p.centres.size()); ++j) p.centres[j] = p.Centre(j);
   // Each pixel's coverage spread uniformly over its footprint [s - 0.5, s + 0.5].
   for (const CoverageSample& c : pixels) {
     const double a = (c.uv - centre).dot(n) - 0.5 - p.s_lo;
@@ -86,12 +132,20 @@ EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen:
       if (hi > lo) p.b[j] += c.alpha * (hi - lo);
     }
   }
-  // Gauss-Newton in (s0, h), k eliminated.
+  // Gauss-Newton in (s0, h), k eliminated. The residual the line search
+  // accepts is the next iteration's: s0 + step[0] there and s0 += step[0]
+  // after it are the same sum, so it is kept rather than computed again.
   double s0 = 0.0, h = guess_px;
   Eigen::MatrixXd J(bins, 2);
-  Eigen::VectorXd r;
+  Eigen::VectorXd r, accepted;
+  double accepted_k = 0;
+  bool have_accepted = false;
   for (int it = 0; it < 20; ++it) {
-    r = Residual(p, s0, h, nullptr);
+    if (have_accepted) {
+      r = std::move(accepted);
+    } else {
+      r = Residual(p, s0, h, nullptr);
+    }
     const double e = 1e-4;
     J.col(0) = (Residual(p, s0 + e, h, nullptr) - Residual(p, s0 - e, h, nullptr)) / (2 * e);
     J.col(1) = (Residual(p, s0, h + e, nullptr) - Residual(p, s0, h - e, nullptr)) / (2 * e);
@@ -103,9 +157,14 @@ EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen:
     if (len > 1.0) step /= len;
     // Halve until the residual does not grow.
     double rss = r.squaredNorm();
-    for (int k = 0; k < 8; ++k) {
-      const double rss_new = Residual(p, s0 + step[0], h + step[1], nullptr).squaredNorm();
-      if (rss_new <= rss) break;
+    have_accepted = false;
+    for (int halving = 0; halving < 8; ++halving) {
+      Eigen::VectorXd trial = Residual(p, s0 + step[0], h + step[1], &accepted_k);
+      if (trial.squaredNorm() <= rss) {
+        accepted = std::move(trial);
+        have_accepted = true;
+        break;
+      }
       step *= 0.5;
     }
     s0 += step[0];
@@ -114,7 +173,12 @@ EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen:
     if (step.norm() < 1e-5) break;
   }
   double k = 0;
-  r = Residual(p, s0, h, &k);
+  if (have_accepted) {
+    r = std::move(accepted);
+    k = accepted_k;
+  } else {
+    r = Residual(p, s0, h, &k);
+  }
   const double e = 1e-4;
   J.col(0) = (Residual(p, s0 + e, h, nullptr) - Residual(p, s0 - e, h, nullptr)) / (2 * e);
   J.col(1) = (Residual(p, s0, h + e, nullptr) - Residual(p, s0, h - e, nullptr)) / (2 * e);
