@@ -24,9 +24,10 @@ add_library(aerofit_vision
   src/video_source.cc
 )
 add_library(aerofit::vision ALIAS aerofit_vision)
-# The edge fit's shape is computed for AVX-512 as well (edge_radius.cc),
-# which has FMA: no contraction, so that every target gives the same doubles.
-set_source_files_properties(src/edge_radius.cc PROPERTIES COMPILE_OPTIONS
+# The edge fit's shape and the chroma's residuals are computed for AVX-512
+# as well (edge_radius.cc, blob_detector.cc), which has FMA: no contraction,
+# so that every target gives the same doubles.
+set_source_files_properties(src/edge_radius.cc src/blob_detector.cc PROPERTIES COMPILE_OPTIONS
   $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 set_target_properties(aerofit_vision PROPERTIES EXPORT_NAME vision OUTPUT_NAME aerofit_vision)
 target_include_directories(aerofit_vision PUBLIC

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
@@ -46,14 +47,75 @@ constexpr double kMinAlpha = 0.0, kMaxAlpha = 1.0;
 constexpr double kNoiseCorrelation = 9.0;
 constexpr double kRimErrorPx = 0.25;
 
+// Compiled for AVX-512, AVX2 and baseline x86-64, the CPU's chosen at load
+// time; the file is compiled without contraction into FMAs
+// (-ffp-contract=off, vision/CMakeLists.txt), so each target computes the
+// same doubles.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(AEROFIT_NO_TARGET_CLONES) && !defined(__SANITIZE_ADDRESS__)
+#define AEROFIT_DETECT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define AEROFIT_DETECT_CLONES
+#endif
+
+// GCC's and Clang's vector extension: 8 doubles, which each target splits
+// into the vectors it has.
+typedef double Lanes __attribute__((vector_size(64)));
+constexpr int kLanes = sizeof(Lanes) / sizeof(double);
+
+// The pixels UnmixChroma fits: their backgrounds b and differences D, one
+// array per channel, padded with zeros to a multiple of kLanes; `use` is 1
+// for a pixel whose background is not of the object's chroma.
+struct UnmixPixels {
+  int n = 0;
+  std::vector<double> b[3], D[3], use;
+  void Pad() {
+    const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
+    for (int k = 0; k < 3; ++k) {
+      b[k].resize(padded, 0.0);
+      D[k].resize(padded, 0.0);
+    }
+    use.resize(padded, 0.0);
+  }
+};
+
+// r[i] = use_i && |c x b_i| > 0 ? D_i . (c x b_i) / |c x b_i| : 0, kLanes
+// pixels at a time: the operations of Eigen's Vector3d cross, dot and norm
+// (products and differences per component, sums from the first component
+// on), in the same order, so the same doubles.
+AEROFIT_DETECT_CLONES
+void PlaneResiduals(const UnmixPixels& px, const Eigen::Vector3d& c, double* r) {
+  const double c0 = c[0], c1 = c[1], c2 = c[2];
+  const Lanes zero = {};
+  for (int i = 0; i < px.n; i += kLanes) {
+    Lanes b0, b1, b2, D0, D1, D2, use;
+    std::memcpy(&b0, px.b[0].data() + i, sizeof b0);
+    std::memcpy(&b1, px.b[1].data() + i, sizeof b1);
+    std::memcpy(&b2, px.b[2].data() + i, sizeof b2);
+    std::memcpy(&D0, px.D[0].data() + i, sizeof D0);
+    std::memcpy(&D1, px.D[1].data() + i, sizeof D1);
+    std::memcpy(&D2, px.D[2].data() + i, sizeof D2);
+    std::memcpy(&use, px.use.data() + i, sizeof use);
+    const Lanes n0 = c1 * b2 - c2 * b1;
+    const Lanes n1 = c2 * b0 - c0 * b2;
+    const Lanes n2 = c0 * b1 - c1 * b0;
+    const Lanes nn2 = n0 * n0 + n1 * n1 + n2 * n2;
+    Lanes nn;
+    for (int l = 0; l < kLanes; ++l) nn[l] = std::sqrt(nn2[l]);
+    const Lanes q = (D0 * n0 + D1 * n1 + D2 * n2) / nn;
+    const Lanes out = (use != zero) & (nn > zero) ? q : zero;
+    std::memcpy(r + i, &out, sizeof(double) * std::min(kLanes, px.n - i));
+  }
+}
+
 // See the call in ObjectChroma. Gauss-Newton over pixels with a clear difference
 // (|D| >= min_d) whose background is not of the object's chroma.
 void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, const cv::Mat& d,
                  float min_d, double min_perp, cv::Vec3f* chroma) {
-  struct Px {
-    Eigen::Vector3d b, D;
-  };
-  std::vector<Px> px;
+  const Eigen::Vector3d c0 = Eigen::Vector3d((*chroma)[0], (*chroma)[1], (*chroma)[2]).normalized();
+  const double min_perp2 = min_perp * min_perp;
+  // Residuals at c0 + p1 e1 + p2 e2 (normalised); pixels are chosen at c0.
+  UnmixPixels px;
   for (int y = 0; y < region.rows; ++y) {
     const uchar* r = region.ptr<uchar>(y);
     const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
@@ -61,27 +123,24 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
     const float* dp = d.ptr<float>(y);
     for (int x = 0; x < region.cols; ++x) {
       if (!r[x] || dp[x] < min_d) continue;
-      px.push_back({Eigen::Vector3d(bp[x][0], bp[x][1], bp[x][2]),
-                    Eigen::Vector3d(Dp[x][0], Dp[x][1], Dp[x][2])});
+      const Eigen::Vector3d b(bp[x][0], bp[x][1], bp[x][2]);
+      for (int k = 0; k < 3; ++k) {
+        px.b[k].push_back(b[k]);
+        px.D[k].push_back(Dp[x][k]);
+      }
+      px.use.push_back(c0.cross(b).squaredNorm() >= min_perp2 ? 1.0 : 0.0);
     }
   }
-  if (px.size() < 8) return;
-  const Eigen::Vector3d c0 = Eigen::Vector3d((*chroma)[0], (*chroma)[1], (*chroma)[2]).normalized();
+  px.n = static_cast<int>(px.use.size());
+  if (px.n < 8) return;
+  px.Pad();
   // Two directions normal to c0.
   Eigen::Vector3d e1 = c0.unitOrthogonal();
   Eigen::Vector3d e2 = c0.cross(e1);
-  const double min_perp2 = min_perp * min_perp;
-  // Residuals at c0 + p1 e1 + p2 e2 (normalised); pixels are chosen at c0.
-  std::vector<char> use(px.size());
-  for (std::size_t i = 0; i < px.size(); ++i) use[i] = c0.cross(px[i].b).squaredNorm() >= min_perp2;
   auto residuals = [&](const Eigen::Vector2d& p, Eigen::VectorXd* r) {
     const Eigen::Vector3d c = (c0 + p[0] * e1 + p[1] * e2).normalized();
-    r->resize(px.size());
-    for (std::size_t i = 0; i < px.size(); ++i) {
-      const Eigen::Vector3d n = c.cross(px[i].b);
-      const double nn = n.norm();
-      (*r)[i] = use[i] && nn > 0 ? px[i].D.dot(n) / nn : 0.0;
-    }
+    r->resize(px.n);
+    PlaneResiduals(px, c, r->data());
   };
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   Eigen::VectorXd r0, r1, r2;
@@ -90,7 +149,7 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
     residuals(p, &r0);
     residuals(p + Eigen::Vector2d(h, 0), &r1);
     residuals(p + Eigen::Vector2d(0, h), &r2);
-    Eigen::MatrixX2d J(px.size(), 2);
+    Eigen::MatrixX2d J(px.n, 2);
     J.col(0) = (r1 - r0) / h;
     J.col(1) = (r2 - r0) / h;
     Eigen::Matrix2d JtJ = J.transpose() * J;
