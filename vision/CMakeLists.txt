@@ -13,6 +13,7 @@ add_library(aerofit_vision
   src/colour_model.cc
   src/edge_radius.cc
   src/ground_truth.cc
+  src/huge_pages.cc
   src/kalman_filter.cc
   src/object_shape.cc
   src/overlay.cc

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#include "huge_pages.h"
+
 namespace aerofit {
 
 namespace {
@@ -69,7 +71,9 @@ cv::Mat MedianImage(const std::vector<cv::Mat>& images) {
   for (const cv::Mat& m : images) {
     CV_Assert(m.size() == first.size() && m.type() == first.type() && m.isContinuous());
   }
-  cv::Mat out(first.size(), first.type());
+  cv::Mat out;
+  out.allocator = HugePageAllocator();  // huge_pages.h
+  out.create(first.size(), first.type());
   const std::size_t n = images.size();
   const std::size_t total = first.total() * first.channels();
   std::vector<const uchar*> src(n);
@@ -106,10 +110,15 @@ BackgroundModel::BackgroundModel(const cv::Mat& initial_bgr, int scale, double r
                                  int full_interval)
     : scale_(scale), rate_(rate), full_interval_(full_interval) {
   CV_Assert(initial_bgr.type() == CV_8UC3 && scale >= 1);
-  full_ = initial_bgr.clone();
+  // The model's images in huge pages (huge_pages.h): made once, kept all along.
+  for (cv::Mat* m : {&full_, &full_f_, &small_, &small_f_}) m->allocator = HugePageAllocator();
+  initial_bgr.copyTo(full_);
   full_.convertTo(full_f_, CV_32FC3);
-  Downsample(full_, scale_, &small_);
-  if (scale_ == 1) small_ = small_.clone();
+  if (scale_ == 1) {
+    full_.copyTo(small_);
+  } else {
+    Downsample(full_, scale_, &small_);
+  }
   small_.convertTo(small_f_, CV_32FC3);
 }
 
@@ -117,21 +126,28 @@ void BackgroundModel::EstimateNoise(const cv::Mat& frame_bgr) {
   // Median absolute difference on a sparse grid, per channel, pooled:
   // sigma = 1.4826 MAD for Gaussian noise. Pixels far off (the object,
   // anything moving) do not move a median.
-  std::vector<float> diffs;
-  diffs.reserve(frame_bgr.total() / 9 * 3 + 3);
+  // The differences in huge pages (huge_pages.h): the median of the same values.
+  const int ny = frame_bgr.rows > 1 ? (frame_bgr.rows - 2) / 3 + 1 : 0;
+  const int nx = frame_bgr.cols > 1 ? (frame_bgr.cols - 2) / 3 + 1 : 0;
+  if (nx == 0 || ny == 0) return;
+  cv::Mat buffer;
+  buffer.allocator = HugePageAllocator();
+  buffer.create(1, 3 * nx * ny, CV_32F);
+  float* const diffs = buffer.ptr<float>();
+  std::size_t n = 0;
   for (int y = 1; y < frame_bgr.rows; y += 3) {
     const cv::Vec3b* a = frame_bgr.ptr<cv::Vec3b>(y);
     const cv::Vec3b* b = full_.ptr<cv::Vec3b>(y);
     for (int x = 1; x < frame_bgr.cols; x += 3) {
       for (int c = 0; c < 3; ++c) {
-        diffs.push_back(std::abs(static_cast<float>(a[x][c]) - b[x][c]));
+        diffs[n++] = std::abs(static_cast<float>(a[x][c]) - b[x][c]);
       }
     }
   }
-  if (diffs.empty()) return;
-  std::nth_element(diffs.begin(), diffs.begin() + diffs.size() / 2, diffs.end());
+  CV_Assert(n == buffer.total());
+  std::nth_element(diffs, diffs + n / 2, diffs + n);
   // Rounding to integers makes the MAD of small noise coarse: at least 0.5.
-  noise_sigma_ = 1.4826 * std::max(0.5f, diffs[diffs.size() / 2]);
+  noise_sigma_ = 1.4826 * std::max(0.5f, diffs[n / 2]);
 }
 
 void BackgroundModel::Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr,

@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "aerofit/vision/edge_radius.h"
+#include "huge_pages.h"
 
 namespace aerofit {
 
@@ -544,6 +545,10 @@ BlobDetector::BlobDetector(const BlobDetectorOptions& options, const cv::Mat& ba
                   options.background_rate) {
   if (options_.max_radius_px <= 0) {
     options_.max_radius_px = 0.12 * std::min(background_bgr.cols, background_bgr.rows);
+  }
+  // The whole-image buffers of every frame in huge pages (huge_pages.h).
+  for (cv::Mat* m : {&small_, &diff_, &gray_diff_, &mask_, &window_mask_, &labels_}) {
+    m->allocator = HugePageAllocator();
   }
 }
 
