@@ -249,7 +249,8 @@ struct BlobCore {
   int n = 0;                    // core pixels
 };
 
-// False when the region has no core pixel.
+// False when the region has no core pixel. The nearest core pixels
+// (`nearest`, `colour`) are left to NearestCore: only some regions need them.
 bool FindCore(const cv::Mat& region, const cv::Mat& d, const cv::Mat& I, float core_level,
               BlobCore* core) {
   core->not_core.create(region.size(), CV_8U);
@@ -265,29 +266,39 @@ bool FindCore(const cv::Mat& region, const cv::Mat& d, const cv::Mat& I, float c
     }
   }
   if (core->n == 0) return false;
+  core->colour_sum = cv::Vec3f(0, 0, 0);
+  core->contrast.clear();
+  core->contrast.reserve(core->n);
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* nc = core->not_core.ptr<uchar>(y);
+    const cv::Vec3b* ip = I.ptr<cv::Vec3b>(y);
+    const float* dp = d.ptr<float>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      if (nc[x]) continue;
+      core->colour_sum += cv::Vec3f(ip[x][0], ip[x][1], ip[x][2]);
+      core->contrast.push_back(dp[x]);
+    }
+  }
+  return true;
+}
+
+// For every pixel the nearest core pixel (a distance transform) and that
+// pixel's colour.
+void NearestCore(const cv::Mat& I, BlobCore* core) {
   cv::Mat dist;
   cv::distanceTransform(core->not_core, dist, core->nearest, cv::DIST_L2, cv::DIST_MASK_5,
                         cv::DIST_LABEL_PIXEL);
   double max_label = 0;
   cv::minMaxLoc(core->nearest, nullptr, &max_label);
   core->colour.assign(static_cast<std::size_t>(max_label) + 1, cv::Vec3f(0, 0, 0));
-  core->colour_sum = cv::Vec3f(0, 0, 0);
-  core->contrast.clear();
-  core->contrast.reserve(core->n);
-  for (int y = 0; y < region.rows; ++y) {
+  for (int y = 0; y < core->not_core.rows; ++y) {
     const uchar* nc = core->not_core.ptr<uchar>(y);
     const int* lab = core->nearest.ptr<int>(y);
     const cv::Vec3b* ip = I.ptr<cv::Vec3b>(y);
-    const float* dp = d.ptr<float>(y);
-    for (int x = 0; x < region.cols; ++x) {
-      if (nc[x]) continue;
-      const cv::Vec3f c(ip[x][0], ip[x][1], ip[x][2]);
-      core->colour[lab[x]] = c;
-      core->colour_sum += c;
-      core->contrast.push_back(dp[x]);
+    for (int x = 0; x < core->not_core.cols; ++x) {
+      if (!nc[x]) core->colour[lab[x]] = cv::Vec3f(ip[x][0], ip[x][1], ip[x][2]);
     }
   }
-  return true;
 }
 
 // How a pixel's coverage is estimated (see CoverPixel).
@@ -337,6 +348,20 @@ struct PixelCoverage {
   double residual2 = 0.0;
 };
 
+// Whether CoverPixel uses the colour line for a pixel whose background's
+// part perpendicular to the object's chroma has this |B_perp|^2 (else, off
+// the core, the nearest core pixel's colour).
+bool UsesColourLine(const CoverageModel& m, double bperp2) {
+  return m.use_chroma && bperp2 >= m.min_perp2;
+}
+
+// |B_perp|^2 of a background colour, as CoverPixel computes it.
+double PerpNorm2(const CoverageModel& m, const cv::Vec3b& b) {
+  const cv::Vec3f Bf(b[0], b[1], b[2]);
+  const cv::Vec3f Bperp = Bf - m.chroma * m.chroma.dot(Bf);
+  return Bperp.dot(Bperp);
+}
+
 PixelCoverage CoverPixel(const CoverageModel& m, const cv::Vec3b& b, const cv::Vec3f& D, float d,
                          bool not_core, const cv::Vec3f& O) {
   PixelCoverage p;
@@ -348,7 +373,7 @@ PixelCoverage CoverPixel(const CoverageModel& m, const cv::Vec3b& b, const cv::V
   const cv::Vec3f Bf(b[0], b[1], b[2]);
   const cv::Vec3f Bperp = Bf - m.chroma * m.chroma.dot(Bf);
   const double bperp2 = Bperp.dot(Bperp);
-  if (m.use_chroma && bperp2 >= m.min_perp2) {
+  if (UsesColourLine(m, bperp2)) {
     p.raw = -static_cast<double>(D.dot(Bperp)) / bperp2;
     p.alpha = std::clamp(p.raw, kMinAlpha, kMaxAlpha);
     p.var = sigma * sigma / bperp2;
@@ -425,22 +450,40 @@ struct CoverageMoments {
   }
 };
 
+// Whether some pixel of the region off the core has a background CoverPixel
+// cannot use the colour line for, and so needs the nearest core pixel's colour.
+bool NeedsNearestCore(const CoverageModel& model, const BlobCore& core, const cv::Mat& region,
+                      const cv::Mat& B) {
+  if (!model.use_chroma) return true;
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* r = region.ptr<uchar>(y);
+    const uchar* nc = core.not_core.ptr<uchar>(y);
+    const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      if (r[x] && nc[x] && !UsesColourLine(model, PerpNorm2(model, bp[x]))) return true;
+    }
+  }
+  return false;
+}
+
+// `core.nearest` and `core.colour` are read only when NeedsNearestCore.
 CoverageMoments CoverRegion(const CoverageModel& model, const BlobCore& core, const cv::Mat& region,
                             const cv::Mat& B, const cv::Mat& D, const cv::Mat& d,
-                            const cv::Point& origin) {
+                            const cv::Point& origin, bool nearest) {
   CoverageMoments m;
   m.coverage.reserve(region.total());
   for (int y = 0; y < region.rows; ++y) {
     const uchar* r = region.ptr<uchar>(y);
     const uchar* nc = core.not_core.ptr<uchar>(y);
-    const int* lab = core.nearest.ptr<int>(y);
+    const int* lab = nearest ? core.nearest.ptr<int>(y) : nullptr;
     const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
     const cv::Vec3f* Dp = D.ptr<cv::Vec3f>(y);
     const float* dp = d.ptr<float>(y);
     const double py = origin.y + y;
     for (int x = 0; x < region.cols; ++x) {
       if (!r[x]) continue;
-      m.Add(CoverPixel(model, bp[x], Dp[x], dp[x], nc[x], core.colour[lab[x]]), origin.x + x, py);
+      const cv::Vec3f O = nearest ? core.colour[lab[x]] : cv::Vec3f(0, 0, 0);
+      m.Add(CoverPixel(model, bp[x], Dp[x], dp[x], nc[x], O), origin.x + x, py);
     }
   }
   return m;
@@ -823,7 +866,9 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   const double min_perp = std::max(8.0 * model.sigma, 20.0);
   model.min_perp2 = min_perp * min_perp;
   ObjectChroma(core, region, B, D, d, min_perp, &model);
-  CoverageMoments m = CoverRegion(model, core, region, B, D, d, box.tl());
+  const bool nearest = NeedsNearestCore(model, core, region, B);
+  if (nearest) NearestCore(I, &core);
+  CoverageMoments m = CoverRegion(model, core, region, B, D, d, box.tl(), nearest);
   if (m.A <= 0) return false;
   const MomentEllipse e = AlphaEllipse(m);
   if (e.radius < options_.min_radius_px) return false;
