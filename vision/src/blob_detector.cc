@@ -4,12 +4,14 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 
 #include "aerofit/vision/edge_radius.h"
+#include "huge_pages.h"
 
 namespace aerofit {
 
@@ -46,14 +48,75 @@ constexpr double kMinAlpha = 0.0, kMaxAlpha = 1.0;
 constexpr double kNoiseCorrelation = 9.0;
 constexpr double kRimErrorPx = 0.25;
 
+// Compiled for AVX-512, AVX2 and baseline x86-64, the CPU's chosen at load
+// time; the file is compiled without contraction into FMAs
+// (-ffp-contract=off, vision/CMakeLists.txt), so each target computes the
+// same doubles.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    !defined(AEROFIT_NO_TARGET_CLONES) && !defined(__SANITIZE_ADDRESS__)
+#define AEROFIT_DETECT_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define AEROFIT_DETECT_CLONES
+#endif
+
+// GCC's and Clang's vector extension: 8 doubles, which each target splits
+// into the vectors it has.
+typedef double Lanes __attribute__((vector_size(64)));
+constexpr int kLanes = sizeof(Lanes) / sizeof(double);
+
+// The pixels UnmixChroma fits: their backgrounds b and differences D, one
+// array per channel, padded with zeros to a multiple of kLanes; `use` is 1
+// for a pixel whose background is not of the object's chroma.
+struct UnmixPixels {
+  int n = 0;
+  std::vector<double> b[3], D[3], use;
+  void Pad() {
+    const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
+    for (int k = 0; k < 3; ++k) {
+      b[k].resize(padded, 0.0);
+      D[k].resize(padded, 0.0);
+    }
+    use.resize(padded, 0.0);
+  }
+};
+
+// r[i] = use_i && |c x b_i| > 0 ? D_i . (c x b_i) / |c x b_i| : 0, kLanes
+// pixels at a time: the operations of Eigen's Vector3d cross, dot and norm
+// (products and differences per component, sums from the first component
+// on), in the same order, so the same doubles.
+AEROFIT_DETECT_CLONES
+void PlaneResiduals(const UnmixPixels& px, const Eigen::Vector3d& c, double* r) {
+  const double c0 = c[0], c1 = c[1], c2 = c[2];
+  const Lanes zero = {};
+  for (int i = 0; i < px.n; i += kLanes) {
+    Lanes b0, b1, b2, D0, D1, D2, use;
+    std::memcpy(&b0, px.b[0].data() + i, sizeof b0);
+    std::memcpy(&b1, px.b[1].data() + i, sizeof b1);
+    std::memcpy(&b2, px.b[2].data() + i, sizeof b2);
+    std::memcpy(&D0, px.D[0].data() + i, sizeof D0);
+    std::memcpy(&D1, px.D[1].data() + i, sizeof D1);
+    std::memcpy(&D2, px.D[2].data() + i, sizeof D2);
+    std::memcpy(&use, px.use.data() + i, sizeof use);
+    const Lanes n0 = c1 * b2 - c2 * b1;
+    const Lanes n1 = c2 * b0 - c0 * b2;
+    const Lanes n2 = c0 * b1 - c1 * b0;
+    const Lanes nn2 = n0 * n0 + n1 * n1 + n2 * n2;
+    Lanes nn;
+    for (int l = 0; l < kLanes; ++l) nn[l] = std::sqrt(nn2[l]);
+    const Lanes q = (D0 * n0 + D1 * n1 + D2 * n2) / nn;
+    const Lanes out = (use != zero) & (nn > zero) ? q : zero;
+    std::memcpy(r + i, &out, sizeof(double) * std::min(kLanes, px.n - i));
+  }
+}
+
 // See the call in ObjectChroma. Gauss-Newton over pixels with a clear difference
 // (|D| >= min_d) whose background is not of the object's chroma.
 void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, const cv::Mat& d,
                  float min_d, double min_perp, cv::Vec3f* chroma) {
-  struct Px {
-    Eigen::Vector3d b, D;
-  };
-  std::vector<Px> px;
+  const Eigen::Vector3d c0 = Eigen::Vector3d((*chroma)[0], (*chroma)[1], (*chroma)[2]).normalized();
+  const double min_perp2 = min_perp * min_perp;
+  // Residuals at c0 + p1 e1 + p2 e2 (normalised); pixels are chosen at c0.
+  UnmixPixels px;
   for (int y = 0; y < region.rows; ++y) {
     const uchar* r = region.ptr<uchar>(y);
     const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
@@ -61,27 +124,24 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
     const float* dp = d.ptr<float>(y);
     for (int x = 0; x < region.cols; ++x) {
       if (!r[x] || dp[x] < min_d) continue;
-      px.push_back({Eigen::Vector3d(bp[x][0], bp[x][1], bp[x][2]),
-                    Eigen::Vector3d(Dp[x][0], Dp[x][1], Dp[x][2])});
+      const Eigen::Vector3d b(bp[x][0], bp[x][1], bp[x][2]);
+      for (int k = 0; k < 3; ++k) {
+        px.b[k].push_back(b[k]);
+        px.D[k].push_back(Dp[x][k]);
+      }
+      px.use.push_back(c0.cross(b).squaredNorm() >= min_perp2 ? 1.0 : 0.0);
     }
   }
-  if (px.size() < 8) return;
-  const Eigen::Vector3d c0 = Eigen::Vector3d((*chroma)[0], (*chroma)[1], (*chroma)[2]).normalized();
+  px.n = static_cast<int>(px.use.size());
+  if (px.n < 8) return;
+  px.Pad();
   // Two directions normal to c0.
   Eigen::Vector3d e1 = c0.unitOrthogonal();
   Eigen::Vector3d e2 = c0.cross(e1);
-  const double min_perp2 = min_perp * min_perp;
-  // Residuals at c0 + p1 e1 + p2 e2 (normalised); pixels are chosen at c0.
-  std::vector<char> use(px.size());
-  for (std::size_t i = 0; i < px.size(); ++i) use[i] = c0.cross(px[i].b).squaredNorm() >= min_perp2;
   auto residuals = [&](const Eigen::Vector2d& p, Eigen::VectorXd* r) {
     const Eigen::Vector3d c = (c0 + p[0] * e1 + p[1] * e2).normalized();
-    r->resize(px.size());
-    for (std::size_t i = 0; i < px.size(); ++i) {
-      const Eigen::Vector3d n = c.cross(px[i].b);
-      const double nn = n.norm();
-      (*r)[i] = use[i] && nn > 0 ? px[i].D.dot(n) / nn : 0.0;
-    }
+    r->resize(px.n);
+    PlaneResiduals(px, c, r->data());
   };
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   Eigen::VectorXd r0, r1, r2;
@@ -90,7 +150,7 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
     residuals(p, &r0);
     residuals(p + Eigen::Vector2d(h, 0), &r1);
     residuals(p + Eigen::Vector2d(0, h), &r2);
-    Eigen::MatrixX2d J(px.size(), 2);
+    Eigen::MatrixX2d J(px.n, 2);
     J.col(0) = (r1 - r0) / h;
     J.col(1) = (r2 - r0) / h;
     Eigen::Matrix2d JtJ = J.transpose() * J;
@@ -189,7 +249,8 @@ struct BlobCore {
   int n = 0;                    // core pixels
 };
 
-// False when the region has no core pixel.
+// False when the region has no core pixel. The nearest core pixels
+// (`nearest`, `colour`) are left to NearestCore: only some regions need them.
 bool FindCore(const cv::Mat& region, const cv::Mat& d, const cv::Mat& I, float core_level,
               BlobCore* core) {
   core->not_core.create(region.size(), CV_8U);
@@ -205,29 +266,39 @@ bool FindCore(const cv::Mat& region, const cv::Mat& d, const cv::Mat& I, float c
     }
   }
   if (core->n == 0) return false;
+  core->colour_sum = cv::Vec3f(0, 0, 0);
+  core->contrast.clear();
+  core->contrast.reserve(core->n);
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* nc = core->not_core.ptr<uchar>(y);
+    const cv::Vec3b* ip = I.ptr<cv::Vec3b>(y);
+    const float* dp = d.ptr<float>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      if (nc[x]) continue;
+      core->colour_sum += cv::Vec3f(ip[x][0], ip[x][1], ip[x][2]);
+      core->contrast.push_back(dp[x]);
+    }
+  }
+  return true;
+}
+
+// For every pixel the nearest core pixel (a distance transform) and that
+// pixel's colour.
+void NearestCore(const cv::Mat& I, BlobCore* core) {
   cv::Mat dist;
   cv::distanceTransform(core->not_core, dist, core->nearest, cv::DIST_L2, cv::DIST_MASK_5,
                         cv::DIST_LABEL_PIXEL);
   double max_label = 0;
   cv::minMaxLoc(core->nearest, nullptr, &max_label);
   core->colour.assign(static_cast<std::size_t>(max_label) + 1, cv::Vec3f(0, 0, 0));
-  core->colour_sum = cv::Vec3f(0, 0, 0);
-  core->contrast.clear();
-  core->contrast.reserve(core->n);
-  for (int y = 0; y < region.rows; ++y) {
+  for (int y = 0; y < core->not_core.rows; ++y) {
     const uchar* nc = core->not_core.ptr<uchar>(y);
     const int* lab = core->nearest.ptr<int>(y);
     const cv::Vec3b* ip = I.ptr<cv::Vec3b>(y);
-    const float* dp = d.ptr<float>(y);
-    for (int x = 0; x < region.cols; ++x) {
-      if (nc[x]) continue;
-      const cv::Vec3f c(ip[x][0], ip[x][1], ip[x][2]);
-      core->colour[lab[x]] = c;
-      core->colour_sum += c;
-      core->contrast.push_back(dp[x]);
+    for (int x = 0; x < core->not_core.cols; ++x) {
+      if (!nc[x]) core->colour[lab[x]] = cv::Vec3f(ip[x][0], ip[x][1], ip[x][2]);
     }
   }
-  return true;
 }
 
 // How a pixel's coverage is estimated (see CoverPixel).
@@ -277,6 +348,20 @@ struct PixelCoverage {
   double residual2 = 0.0;
 };
 
+// Whether CoverPixel uses the colour line for a pixel whose background's
+// part perpendicular to the object's chroma has this |B_perp|^2 (else, off
+// the core, the nearest core pixel's colour).
+bool UsesColourLine(const CoverageModel& m, double bperp2) {
+  return m.use_chroma && bperp2 >= m.min_perp2;
+}
+
+// |B_perp|^2 of a background colour, as CoverPixel computes it.
+double PerpNorm2(const CoverageModel& m, const cv::Vec3b& b) {
+  const cv::Vec3f Bf(b[0], b[1], b[2]);
+  const cv::Vec3f Bperp = Bf - m.chroma * m.chroma.dot(Bf);
+  return Bperp.dot(Bperp);
+}
+
 PixelCoverage CoverPixel(const CoverageModel& m, const cv::Vec3b& b, const cv::Vec3f& D, float d,
                          bool not_core, const cv::Vec3f& O) {
   PixelCoverage p;
@@ -288,7 +373,7 @@ PixelCoverage CoverPixel(const CoverageModel& m, const cv::Vec3b& b, const cv::V
   const cv::Vec3f Bf(b[0], b[1], b[2]);
   const cv::Vec3f Bperp = Bf - m.chroma * m.chroma.dot(Bf);
   const double bperp2 = Bperp.dot(Bperp);
-  if (m.use_chroma && bperp2 >= m.min_perp2) {
+  if (UsesColourLine(m, bperp2)) {
     p.raw = -static_cast<double>(D.dot(Bperp)) / bperp2;
     p.alpha = std::clamp(p.raw, kMinAlpha, kMaxAlpha);
     p.var = sigma * sigma / bperp2;
@@ -365,22 +450,40 @@ struct CoverageMoments {
   }
 };
 
+// Whether some pixel of the region off the core has a background CoverPixel
+// cannot use the colour line for, and so needs the nearest core pixel's colour.
+bool NeedsNearestCore(const CoverageModel& model, const BlobCore& core, const cv::Mat& region,
+                      const cv::Mat& B) {
+  if (!model.use_chroma) return true;
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* r = region.ptr<uchar>(y);
+    const uchar* nc = core.not_core.ptr<uchar>(y);
+    const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < region.cols; ++x) {
+      if (r[x] && nc[x] && !UsesColourLine(model, PerpNorm2(model, bp[x]))) return true;
+    }
+  }
+  return false;
+}
+
+// `core.nearest` and `core.colour` are read only when NeedsNearestCore.
 CoverageMoments CoverRegion(const CoverageModel& model, const BlobCore& core, const cv::Mat& region,
                             const cv::Mat& B, const cv::Mat& D, const cv::Mat& d,
-                            const cv::Point& origin) {
+                            const cv::Point& origin, bool nearest) {
   CoverageMoments m;
   m.coverage.reserve(region.total());
   for (int y = 0; y < region.rows; ++y) {
     const uchar* r = region.ptr<uchar>(y);
     const uchar* nc = core.not_core.ptr<uchar>(y);
-    const int* lab = core.nearest.ptr<int>(y);
+    const int* lab = nearest ? core.nearest.ptr<int>(y) : nullptr;
     const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
     const cv::Vec3f* Dp = D.ptr<cv::Vec3f>(y);
     const float* dp = d.ptr<float>(y);
     const double py = origin.y + y;
     for (int x = 0; x < region.cols; ++x) {
       if (!r[x]) continue;
-      m.Add(CoverPixel(model, bp[x], Dp[x], dp[x], nc[x], core.colour[lab[x]]), origin.x + x, py);
+      const cv::Vec3f O = nearest ? core.colour[lab[x]] : cv::Vec3f(0, 0, 0);
+      m.Add(CoverPixel(model, bp[x], Dp[x], dp[x], nc[x], O), origin.x + x, py);
     }
   }
   return m;
@@ -485,6 +588,10 @@ BlobDetector::BlobDetector(const BlobDetectorOptions& options, const cv::Mat& ba
                   options.background_rate) {
   if (options_.max_radius_px <= 0) {
     options_.max_radius_px = 0.12 * std::min(background_bgr.cols, background_bgr.rows);
+  }
+  // The whole-image buffers of every frame in huge pages (huge_pages.h).
+  for (cv::Mat* m : {&small_, &diff_, &gray_diff_, &mask_, &window_mask_, &labels_}) {
+    m->allocator = HugePageAllocator();
   }
 }
 
@@ -759,7 +866,9 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   const double min_perp = std::max(8.0 * model.sigma, 20.0);
   model.min_perp2 = min_perp * min_perp;
   ObjectChroma(core, region, B, D, d, min_perp, &model);
-  CoverageMoments m = CoverRegion(model, core, region, B, D, d, box.tl());
+  const bool nearest = NeedsNearestCore(model, core, region, B);
+  if (nearest) NearestCore(I, &core);
+  CoverageMoments m = CoverRegion(model, core, region, B, D, d, box.tl(), nearest);
   if (m.A <= 0) return false;
   const MomentEllipse e = AlphaEllipse(m);
   if (e.radius < options_.min_radius_px) return false;
