@@ -30,6 +30,7 @@ add_library(aerofit_fit
   src/scene_fact_residual.cc
   src/spin_prior_residual.cc
   src/static_fit.cc
+  src/report_format.cc
   src/static_observations.cc
   src/invariance.cc
   src/statistics.cc
@@ -50,3 +51,27 @@ target_compile_features(aerofit_fit PUBLIC cxx_std_20)
 target_link_libraries(aerofit_fit
   PUBLIC aerofit::camera aerofit::core Ceres::ceres
   PRIVATE $<BUILD_INTERFACE:aerofit_options> $<BUILD_INTERFACE:Boost::headers>)
+
+# In a unity build (the sanitized one, tools/run_tests.sh) the readers that
+# `aerofit` links are batched apart from the code that solves: a program
+# links whole objects of this archive, and `aerofit` must pull in no Ceres
+# (docs/ARCHITECTURE.md, "The program and its start-up"). The rest goes in
+# batches of about eight files, as CMake's default batches would.
+set(fit_reader_sources src/ballparks.cc src/import_util.cc src/import_spindoe.cc
+                       src/import_statcast.cc src/import_tracker.cc src/report_format.cc)
+get_target_property(fit_sources aerofit_fit SOURCES)
+set_target_properties(aerofit_fit PROPERTIES UNITY_BUILD_MODE GROUP)
+set(batch 0)
+set(in_batch 0)
+foreach(source ${fit_sources})
+  if(source IN_LIST fit_reader_sources)
+    set_source_files_properties(${source} PROPERTIES UNITY_GROUP readers)
+  else()
+    set_source_files_properties(${source} PROPERTIES UNITY_GROUP solve_${batch})
+    math(EXPR in_batch "${in_batch} + 1")
+    if(in_batch EQUAL 8)
+      math(EXPR batch "${batch} + 1")
+      set(in_batch 0)
+    endif()
+  endif()
+endforeach()

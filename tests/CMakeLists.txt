@@ -37,6 +37,10 @@ function(aerofit_test_program name folder)
     list(APPEND pch ${AEROFIT_TEST_PCH_${name}})
   endif()
   target_precompile_headers(${name} PRIVATE ${pch})
+  # Not in the sanitized unity build (tools/run_tests.sh): each test file
+  # keeps its own helpers and constants, and the precompiled headers already
+  # save what a unity build would on them.
+  set_target_properties(${name} PROPERTIES UNITY_BUILD OFF)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 COST ${cost})
 endfunction()
 set(AEROFIT_TEST_PCH_core_tests <ceres/jet.h>)

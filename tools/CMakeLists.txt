@@ -81,6 +81,8 @@ set(observation_files ${CMAKE_CURRENT_SOURCE_DIR}/support/observation_files.cc)
 set(plot_module_source ${CMAKE_CURRENT_SOURCE_DIR}/support/plot.cc)
 list(REMOVE_ITEM support_sources ${observation_files} ${plot_module_source})
 add_library(aerofit_tool_support STATIC ${support_sources})
+# Never a unity build: each program links only the objects its commands call.
+set_target_properties(aerofit_tool_support PROPERTIES UNITY_BUILD OFF)
 target_include_directories(aerofit_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aerofit_tool_support PUBLIC aerofit::core aerofit::camera aerofit::fit
                                                   CLI11::CLI11 ${CMAKE_DL_LIBS} aerofit_options)
@@ -134,6 +136,9 @@ if(bench_sources)
   target_link_libraries(aerofit_bench PRIVATE aerofit::core aerofit::camera aerofit::fit
                         Ceres::ceres benchmark::benchmark benchmark::benchmark_main aerofit_options)
   target_compile_definitions(aerofit_bench PRIVATE AEROFIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # Each benchmark file keeps its own helpers (timers, cases); the
+  # sanitized unity build (tools/run_tests.sh) does not build them.
+  set_target_properties(aerofit_bench PROPERTIES UNITY_BUILD OFF)
   if(TARGET aerofit_vision)
     target_link_libraries(aerofit_bench PRIVATE aerofit::vision)
   endif()

@@ -9,7 +9,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "aerofit/core/atomic_file.h"
 #include "aerofit/core/error.h"
@@ -21,6 +20,7 @@
 #include "command.h"
 #include "support/output_paths.h"
 #include "support/scene_fact_options.h"
+#include "support/size_option.h"
 
 namespace aerofit::cli {
 namespace {
@@ -107,16 +107,6 @@ int CalibrateFromTrack(const CalibrateOptions& o) {
   return 0;
 }
 
-void ParseSize(const std::string& text, int* w, int* h) {
-  std::stringstream in(text);
-  char x = 0;
-  std::string rest;
-  if (!(in >> *w) || !(in >> x) || (x != 'x' && x != 'X') || !(in >> *h) || (in >> rest) ||
-      *w < 16 || *h < 16) {
-    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720");
-  }
-}
-
 nlohmann::json Output(const CameraModel& cam, const std::string& method,
                       const CalibrationResult& r) {
   nlohmann::json j = CameraJson(cam);
@@ -200,7 +190,7 @@ int RunCalibrate(const CalibrateOptions& o) {
     FlightPlaneOptions fo;
     fo.plane_y = o.plane_y;
     if (!o.intrinsics.empty()) fo.intrinsics = LoadCamera(o.intrinsics);
-    if (!o.size.empty()) ParseSize(o.size, &fo.width, &fo.height);
+    if (!o.size.empty()) ParseImageSize(o.size, &fo.width, &fo.height);
     if (o.focal > 0) fo.focal_px = o.focal;
     if (o.distance > 0) fo.distance_m = o.distance;
     r = FlightPlaneCamera(LoadPosePoints(o.plane), fo);
@@ -215,7 +205,7 @@ int RunCalibrate(const CalibrateOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool calibrate_registered = RegisterCommand(
     {"calibrate", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<CalibrateOptions>();
        sub->footer(

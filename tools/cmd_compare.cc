@@ -142,7 +142,7 @@ int RunCompare(const CompareOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool compare_registered = RegisterCommand(
     {"compare", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<CompareOptions>();
        sub->footer(

@@ -91,7 +91,7 @@ int RunFit(const FitOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool fit_registered = RegisterCommand(
     {"fit", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<FitOptions>();
        sub->footer(

@@ -127,7 +127,7 @@ int RunImport(ImportOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool import_registered = RegisterCommand(
     {"import", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<ImportOptions>();
        sub->footer(

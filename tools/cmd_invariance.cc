@@ -253,7 +253,7 @@ int RunInvariance(const InvarianceOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool invariance_registered = RegisterCommand(
     {"invariance", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<InvarianceOptions>();
        sub->footer(

@@ -267,7 +267,7 @@ int RunPlan(const PlanOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool plan_registered = RegisterCommand(
     {"plan", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<PlanOptions>();
        sub->footer(

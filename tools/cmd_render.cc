@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "aerofit/core/atomic_file.h"
 #include "aerofit/core/error.h"
@@ -16,6 +15,7 @@
 #include "aerofit/vision/video_sink.h"
 #include "command.h"
 #include "support/output_paths.h"
+#include "support/size_option.h"
 
 namespace aerofit::cli {
 namespace {
@@ -34,16 +34,6 @@ struct RenderCommandOptions {
   double tail = 0.0;
 };
 
-void ParseSize(const std::string& text, int* w, int* h) {
-  std::stringstream in(text);
-  char x = 0;
-  std::string rest;
-  if (!(in >> *w) || !(in >> x) || (x != 'x' && x != 'X') || !(in >> *h) || (in >> rest) ||
-      *w < 16 || *h < 16 || *w > 16384 || *h > 16384) {
-    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1280x720");
-  }
-}
-
 int RunRender(const RenderCommandOptions& o) {
   if (!VideoSink::IsVideoExtension(o.out)) {
     throw InputError("--out " + o.out + ": expected a video file (.avi, .mp4, .mov, .mkv)");
@@ -54,7 +44,7 @@ int RunRender(const RenderCommandOptions& o) {
   CameraModel camera = LoadCamera(o.camera);
   if (!o.size.empty()) {
     int w = 0, h = 0;
-    ParseSize(o.size, &w, &h);
+    ParseImageSize(o.size, &w, &h);
     if (camera.width > 0 && (camera.width != w || camera.height != h)) {
       throw InputError("--size " + o.size + ": the camera " + o.camera + " is " +
                        std::to_string(camera.width) + "x" + std::to_string(camera.height));
@@ -103,7 +93,7 @@ int RunRender(const RenderCommandOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool render_registered = RegisterCommand(
     {"render", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<RenderCommandOptions>();
        sub->footer(

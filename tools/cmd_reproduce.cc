@@ -256,7 +256,7 @@ int RunReproduce(const ReproduceOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool reproduce_registered = RegisterCommand(
     {"reproduce", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<ReproduceOptions>();
        sub->footer(

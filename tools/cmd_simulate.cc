@@ -50,7 +50,7 @@ int RunSimulate(const SimulateOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool simulate_registered = RegisterCommand(
     {"simulate", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<SimulateOptions>();
        sub->footer(

@@ -63,7 +63,7 @@ int RunStatic(const StaticOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool static_registered = RegisterCommand(
     {"static", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<StaticOptions>();
        sub->footer(

@@ -169,7 +169,7 @@ int RunTrack(const TrackCommandOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool track_registered = RegisterCommand(
     {"track", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<TrackCommandOptions>();
        sub->footer(

@@ -178,7 +178,7 @@ int RunVideo(const VideoCommandOptions& o) {
   return 0;
 }
 
-const bool registered = RegisterCommand(
+const bool video_registered = RegisterCommand(
     {"video", [](CLI::App* sub) -> std::function<int()> {
        auto o = std::make_shared<VideoCommandOptions>();
        sub->footer(

@@ -41,9 +41,15 @@ ctest --test-dir build --output-on-failure -j"$(nproc)"
 [[ "$hardening" == 1 ]] || exit 0
 
 phase "ASan + UBSan build (build-asan)"
+# A unity build of the libraries and programs (CMake batches a target's
+# files into one compile, so Eigen, Ceres and OpenCV are parsed once per
+# batch, not once per file; docs/HARDENING.md, "Sanitizer run"). The test
+# programs and the tools' support library are not batched (their
+# CMakeLists say why). File-local names must therefore be unique within a
+# library: the Release build above is not a unity build, this one is.
 cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only -O1" -DAEROFIT_SANITIZE=ON \
-  -DAEROFIT_BUILD_PYTHON=OFF > /dev/null
+  -DAEROFIT_BUILD_PYTHON=OFF -DCMAKE_UNITY_BUILD=ON > /dev/null
 # The program and every test program (not the benchmarks).
 mapfile -t targets < <(cmake --build build-asan --target help | sed -n 's/^\.\.\. \([a-z_]*_tests\)$/\1/p')
 cmake --build build-asan -j"$(nproc)" --target aerofit "${targets[@]}"

@@ -23,20 +23,18 @@
 #include "aerofit/fit/sandwich_covariance.h"
 #include "aerofit/fit/spin_prior_residual.h"
 #include "aerofit/fit/static_fit.h"
+#include "report_format.h"
 
 namespace aerofit {
+
+using report::Fmt;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
 double SecondsSince(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-std::string Fmt(double v, int digits = 4) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
 }
 
 // Chi-square and each flight's residuals (RMS in the observations' units,

@@ -11,19 +11,14 @@
 #include "aerofit/fit/free_parameters.h"
 #include "aerofit/fit/launch_parameters.h"
 #include "aerofit/fit/nuisance_polish.h"
+#include "report_format.h"
 
 namespace aerofit {
+
+using report::FiniteOrNull;
+using report::Fmt;
+
 namespace {
-
-std::string Fmt(double v, int digits = 4) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 nlohmann::json CoefficientBlocksJson(const FitResult& r) {
   nlohmann::json blocks = nlohmann::json::object();
@@ -42,8 +37,8 @@ nlohmann::json CoefficientBlocksJson(const FitResult& r) {
       if (free[i] && bounded && c[i] <= 1e-12) v["at_bound"] = true;
       if (free[i]) {
         const double sigma = r.coefficient_sigmas.at(key)[i];
-        v["sigma"] = Finite(sigma);
-        v["sigma_scaled"] = Finite(sigma * r.sigma_scale);
+        v["sigma"] = FiniteOrNull(sigma);
+        v["sigma_scaled"] = FiniteOrNull(sigma * r.sigma_scale);
         for (const FitParameter& p : r.parameters) {
           if (!p.coefficient || p.block != key || p.index != i) continue;
           if (std::isfinite(p.sigma_sandwich)) v["sigma_sandwich"] = p.sigma_sandwich;
@@ -63,18 +58,18 @@ nlohmann::json ClassicalJson(const FitResult& r) {
   nlohmann::json classical = nlohmann::json::object();
   for (const ClassicalEstimate& c : r.classical) {
     nlohmann::json j = {{"cd", c.cd},
-                        {"cd_sigma", Finite(c.cd_sigma)},
+                        {"cd_sigma", FiniteOrNull(c.cd_sigma)},
                         {"cl", c.cl},
-                        {"cl_sigma", Finite(c.cl_sigma)},
+                        {"cl_sigma", FiniteOrNull(c.cl_sigma)},
                         {"reference_area", c.reference_area},
                         {"at", "launch of " + c.flight + ", |V| = " + Fmt(c.speed) + " m/s"},
                         {"mass_known", c.mass_known},
-                        {"ballistic_coefficient", Finite(c.ballistic)},
-                        {"ballistic_coefficient_sigma", Finite(c.ballistic_sigma)},
-                        {"ballistic_coefficient_lower_95", Finite(c.ballistic_lower_95)}};
+                        {"ballistic_coefficient", FiniteOrNull(c.ballistic)},
+                        {"ballistic_coefficient_sigma", FiniteOrNull(c.ballistic_sigma)},
+                        {"ballistic_coefficient_lower_95", FiniteOrNull(c.ballistic_lower_95)}};
     if (r.sigma_scale > 1.0) {
-      j["cd_sigma_scaled"] = Finite(c.cd_sigma * r.sigma_scale);
-      j["cl_sigma_scaled"] = Finite(c.cl_sigma * r.sigma_scale);
+      j["cd_sigma_scaled"] = FiniteOrNull(c.cd_sigma * r.sigma_scale);
+      j["cl_sigma_scaled"] = FiniteOrNull(c.cl_sigma * r.sigma_scale);
     }
     classical[c.object] = j;
   }
@@ -96,8 +91,8 @@ nlohmann::json CovarianceJson(const FitResult& r) {
     names.push_back(r.parameters[a].name);
     nlohmann::json row = nlohmann::json::array(), crow = nlohmann::json::array();
     for (int b : shown) {
-      row.push_back(Finite(r.covariance(a, b)));
-      crow.push_back(Finite(r.correlation(a, b)));
+      row.push_back(FiniteOrNull(r.covariance(a, b)));
+      crow.push_back(FiniteOrNull(r.correlation(a, b)));
     }
     cov.push_back(row);
     cor.push_back(crow);
@@ -106,7 +101,7 @@ nlohmann::json CovarianceJson(const FitResult& r) {
           {"matrix", cov},
           {"correlation", cor},
           {"rank", r.rank},
-          {"condition", Finite(r.condition)},
+          {"condition", FiniteOrNull(r.condition)},
           {"identifiable", r.identifiable},
           {"scope", static_cast<int>(shown.size()) == n
                         ? "all free parameters"
@@ -245,7 +240,7 @@ nlohmann::json FitReportJson(const FitResult& r, const FitSettings& settings) {
                 {"aic", r.aic},
                 {"bic", r.bic},
                 {"chi2", r.chi2},
-                {"chi2_reduced", Finite(r.chi2_reduced)},
+                {"chi2_reduced", FiniteOrNull(r.chi2_reduced)},
                 {"sigma_scale", r.sigma_scale},
                 {"dof", r.dof},
                 {"observations", r.observations},
@@ -266,8 +261,8 @@ nlohmann::json FitReportJson(const FitResult& r, const FitSettings& settings) {
   nlohmann::json cameras = nlohmann::json::object();
   for (const FitParameter& p : r.parameters) {
     if (p.coefficient) continue;
-    nlohmann::json v = {{"value", p.value}, {"sigma", Finite(p.sigma)}};
-    v["sigma_scaled"] = Finite(p.sigma_scaled);
+    nlohmann::json v = {{"value", p.value}, {"sigma", FiniteOrNull(p.sigma)}};
+    v["sigma_scaled"] = FiniteOrNull(p.sigma_scaled);
     if (std::isfinite(p.sigma_sandwich)) v["sigma_sandwich"] = p.sigma_sandwich;
     if (std::isfinite(p.sigma_bootstrap)) v["sigma_bootstrap"] = p.sigma_bootstrap;
     if (p.camera) {

@@ -10,15 +10,13 @@
 
 #include "aerofit/fit/fit_problem.h"
 #include "arrow_normal_matrix.h"
+#include "report_format.h"
 
 namespace aerofit {
-namespace {
 
-std::string Fmt(double v, int digits) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
+using report::Fmt;
+
+namespace {
 
 // The singular values (descending) and right singular vectors of the
 // column-normalised Jacobian.

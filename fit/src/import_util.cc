@@ -11,12 +11,6 @@
 
 namespace aerofit::import {
 
-std::string Fmt(double v, int digits) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-
 int TextTable::Column(const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (header[i] == name) return static_cast<int>(i);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "aerofit/fit/measurement_import.h"
+#include "report_format.h"
 
 namespace aerofit::import {
 
@@ -74,7 +75,7 @@ nlohmann::json PointsJson(const std::vector<TimedPoint>& points, double t0, doub
 nlohmann::json ObservationsJson(const nlohmann::json& flights,
                                 const std::vector<std::string>& notes);
 
-std::string Fmt(double v, int digits = 4);
+using report::Fmt;
 
 }  // namespace aerofit::import
 

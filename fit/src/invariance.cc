@@ -12,19 +12,14 @@
 #include "aerofit/core/error.h"
 #include "aerofit/core/flight.h"
 #include "aerofit/fit/statistics.h"
+#include "report_format.h"
 
 namespace aerofit {
+
+using report::FiniteOrNull;
+using report::Fmt;
+
 namespace {
-
-std::string Fmt(double v, int digits = 3) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 // Objects in order of appearance.
 std::vector<std::string> ObjectsInOrder(const std::vector<Observations>& observations) {
@@ -389,7 +384,7 @@ std::string Verdict(const InvarianceResult& out) {
     if (p >= 0.05) {
       v = std::string("consistent: one set of ") +
           (laws ? "laws (the same curves)" : "coefficients") +
-          " fits every object within the uncertainties (smallest p = " + Fmt(p) + ")";
+          " fits every object within the uncertainties (smallest p = " + Fmt(p, 3) + ")";
     } else {
       v = std::string("not consistent: the objects need different ") +
           (laws ? "laws (curves)" : "coefficients") + " (smallest p = " + Fmt(p, 3) + ")";
@@ -431,11 +426,11 @@ nlohmann::json Report(const InvarianceResult& out) {
                         {"chi2", e.chi2},
                         {"observations", e.observations}};
     for (std::size_t i = 0; i < e.names.size(); ++i) {
-      o[e.names[i]] = {{"value", e.values[i]}, {"sigma", Finite(e.sigmas[i])}};
+      o[e.names[i]] = {{"value", e.values[i]}, {"sigma", FiniteOrNull(e.sigmas[i])}};
     }
     o["robust_covariance"] = e.robust_kind;
     for (std::size_t i = 0; i < e.names.size(); ++i) {
-      o[e.names[i]]["sigma_robust"] = Finite(std::sqrt(e.robust_covariance(i, i)));
+      o[e.names[i]]["sigma_robust"] = FiniteOrNull(std::sqrt(e.robust_covariance(i, i)));
     }
     o["notes"] = e.notes;
     o["fixed"] = e.fixed;
@@ -459,7 +454,7 @@ nlohmann::json Report(const InvarianceResult& out) {
   auto test_json = [](const EqualityTest& t) {
     return nlohmann::json{{"statistic", t.statistic},
                           {"dof", t.dof},
-                          {"p_value", Finite(t.p_value)},
+                          {"p_value", FiniteOrNull(t.p_value)},
                           {"available", t.available},
                           {"objects", t.objects}};
   };
@@ -490,7 +485,7 @@ nlohmann::json Report(const InvarianceResult& out) {
   nlohmann::json curves = nlohmann::json::array();
   for (const LawCurve& c : out.curves) {
     nlohmann::json sig = nlohmann::json::array();
-    for (double v : c.sigma) sig.push_back(Finite(v));
+    for (double v : c.sigma) sig.push_back(FiniteOrNull(v));
     curves.push_back({{"object", c.candidate},
                       {"block", c.block},
                       {"coefficient", c.coefficient},

@@ -13,19 +13,14 @@
 #include "aerofit/fit/launch_parameters.h"
 #include "aerofit/fit/parameter_block.h"
 #include "parallel.h"
+#include "report_format.h"
 
 namespace aerofit {
+
+using report::FiniteOrNull;
+using report::Fmt;
+
 namespace {
-
-std::string Fmt(double v, int digits = 4) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 // What one flight's own fit says.
 FlightFit Row(const FlightObservations& f, const FitResult& r) {
@@ -166,22 +161,22 @@ nlohmann::json Report(const PerFlightResult& r, const FitSettings& settings) {
                         {"converged", f.converged},
                         {"identifiable", f.identifiable},
                         {"termination", f.termination},
-                        {"chi2", Finite(f.chi2)},
+                        {"chi2", FiniteOrNull(f.chi2)},
                         {"dof", f.dof},
-                        {"chi2_reduced", Finite(f.chi2_reduced)},
+                        {"chi2_reduced", FiniteOrNull(f.chi2_reduced)},
                         {"warnings", f.warnings}};
     for (std::size_t i = 0; i < f.names.size(); ++i) {
       if (f.family == "surface" && i == 1) continue;
       j[f.names[i]] = {{"value", f.value[i]},
                        {"free", static_cast<bool>(f.free[i])},
-                       {"sigma", Finite(f.sigma[i])},
-                       {"sigma_scaled", Finite(f.sigma_scaled[i])}};
+                       {"sigma", FiniteOrNull(f.sigma[i])},
+                       {"sigma_scaled", FiniteOrNull(f.sigma_scaled[i])}};
     }
     if (f.has_classical) {
       j["classical"] = {{"CD", f.CD},
-                        {"CD_sigma_scaled", Finite(f.CD_sigma)},
+                        {"CD_sigma_scaled", FiniteOrNull(f.CD_sigma)},
                         {"CL", f.CL},
-                        {"CL_sigma_scaled", Finite(f.CL_sigma)},
+                        {"CL_sigma_scaled", FiniteOrNull(f.CL_sigma)},
                         {"speed", f.speed},
                         {"reynolds", f.reynolds},
                         {"spin_ratio", f.spin_ratio}};
@@ -197,10 +192,10 @@ nlohmann::json Report(const PerFlightResult& r, const FitSettings& settings) {
     spread.push_back({{"coefficient", s.coefficient},
                       {"flights", s.flights},
                       {"mean", s.mean},
-                      {"sd", Finite(s.sd)},
+                      {"sd", FiniteOrNull(s.sd)},
                       {"median", s.median},
                       {"median_sigma", s.median_sigma},
-                      {"excess", Finite(s.excess)}});
+                      {"excess", FiniteOrNull(s.excess)}});
   }
   return {{"format", "aerofit.per_flight/1"},
           {"free", settings.free},

@@ -16,21 +16,16 @@
 #include "aerofit/fit/fit_problem.h"
 #include "aerofit/fit/free_parameters.h"
 #include "aerofit/fit/identifiability.h"
+#include "report_format.h"
 
 namespace aerofit {
+
+using report::FiniteOrNull;
+using report::Fmt;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string Fmt(double v, int digits = 4) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-
-nlohmann::json Finite(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
 
 bool Shared(const FitParameter& p) { return p.coefficient || p.camera; }
 
@@ -401,16 +396,16 @@ nlohmann::json PlanJson(const PlanResult& r) {
     const FitParameter& p = r.parameters[a];
     parameters[p.name] = {
         {"value", p.value},
-        {"sigma", Finite(p.sigma)},
-        {"relative_sigma", Finite(p.value != 0 ? p.sigma / std::abs(p.value) : std::nan(""))},
+        {"sigma", FiniteOrNull(p.sigma)},
+        {"relative_sigma", FiniteOrNull(p.value != 0 ? p.sigma / std::abs(p.value) : std::nan(""))},
         {"kind", p.coefficient ? "coefficient"
                  : p.camera    ? "camera"
                                : "launch"}};
     names.push_back(p.name);
     nlohmann::json row = nlohmann::json::array(), crow = nlohmann::json::array();
     for (int b = 0; b < n; ++b) {
-      row.push_back(Finite(r.covariance(a, b)));
-      crow.push_back(Finite(r.correlation(a, b)));
+      row.push_back(FiniteOrNull(r.covariance(a, b)));
+      crow.push_back(FiniteOrNull(r.correlation(a, b)));
     }
     cov.push_back(row);
     cor.push_back(crow);
@@ -434,11 +429,11 @@ nlohmann::json PlanJson(const PlanResult& r) {
         {"matrix", cov},
         {"correlation", cor},
         {"rank", r.rank},
-        {"condition", Finite(r.condition)},
+        {"condition", FiniteOrNull(r.condition)},
         {"identifiable", r.identifiable},
         {"units",
          "block units: coefficients, m/s, rad, m, rad/s, s, m/s^2, kg/m^3; cameras px, m, rad"}}},
-      {"log_det_coefficient_covariance", Finite(LogDetCoefficientCovariance(r))},
+      {"log_det_coefficient_covariance", FiniteOrNull(LogDetCoefficientCovariance(r))},
       {"warnings", r.warnings},
       {"notes", r.notes},
       {"seconds", r.seconds}};

@@ -4,17 +4,11 @@
 #include <cstdio>
 
 #include "aerofit/fit/fit_problem.h"
+#include "report_format.h"
 
 namespace aerofit {
-namespace {
 
-std::string Fmt(double v, int digits = 4) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
-  return b;
-}
-
-}  // namespace
+using report::Fmt;
 
 const char* RobustLossName(RobustLoss loss) {
   switch (loss) {

@@ -9,7 +9,7 @@
 namespace aerofit {
 namespace {
 
-std::string Fmt(double v, int digits = 4) {
+std::string FmtZeroed(double v, int digits = 4) {
   if (std::abs(v) < 1e-12) v = 0.0;  // a sum of cancelling terms: no "-2e-17"
   char b[48];
   std::snprintf(b, sizeof b, "%.*g", digits, v);
@@ -17,8 +17,8 @@ std::string Fmt(double v, int digits = 4) {
 }
 
 // "alpha_deg -10 to -2" or "alpha_deg 4".
-std::string Span(const std::string& variable, double a, double b) {
-  return variable + " " + Fmt(a) + (a == b ? "" : " to " + Fmt(b));
+std::string RangeText(const std::string& variable, double a, double b) {
+  return variable + " " + FmtZeroed(a) + (a == b ? "" : " to " + FmtZeroed(b));
 }
 
 // The findings of one curve, its rows sorted along the variable.
@@ -42,16 +42,17 @@ void Describe(std::vector<const StaticFitResidual*> rows, StaticCurveFit& c) {
   c.rms = std::sqrt(sum2 / std::max(1, c.rows));
   const std::string what =
       c.quantity + (c.table.empty() ? "" : " (" + c.table + ")") + " against " + c.variable;
-  c.findings.push_back(what + ": chi2 " + Fmt(c.chi2) + " over " + std::to_string(c.rows) +
-                       " rows, rms(model - table) " + Fmt(c.rms, 3));
+  c.findings.push_back(what + ": chi2 " + FmtZeroed(c.chi2) + " over " + std::to_string(c.rows) +
+                       " rows, rms(model - table) " + FmtZeroed(c.rms, 3));
   if (c.out_of_reach > 0) {
-    c.findings.push_back(
-        what + ": no free coefficient moves the element model's " + c.quantity + " at " +
-        std::to_string(c.out_of_reach) + " of " + std::to_string(c.rows) + " rows (it is " +
-        (Fmt(unmoved_low, 3) == Fmt(unmoved_high, 3)
-             ? Fmt(unmoved_low, 3)
-             : Fmt(unmoved_low, 3) + " to " + Fmt(unmoved_high, 3)) +
-        " there at any value): out of the model's reach, chi2 " + Fmt(unmoved_chi2) + " of them");
+    c.findings.push_back(what + ": no free coefficient moves the element model's " + c.quantity +
+                         " at " + std::to_string(c.out_of_reach) + " of " + std::to_string(c.rows) +
+                         " rows (it is " +
+                         (FmtZeroed(unmoved_low, 3) == FmtZeroed(unmoved_high, 3)
+                              ? FmtZeroed(unmoved_low, 3)
+                              : FmtZeroed(unmoved_low, 3) + " to " + FmtZeroed(unmoved_high, 3)) +
+                         " there at any value): out of the model's reach, chi2 " +
+                         FmtZeroed(unmoved_chi2) + " of them");
   }
   // Runs of consecutive rows missed by more than 3 sigma on the same side.
   for (std::size_t i = 0; i < rows.size();) {
@@ -67,7 +68,7 @@ void Describe(std::vector<const StaticFitResidual*> rows, StaticCurveFit& c) {
     }
     c.findings.push_back(what + ": the model is " + (z > 0 ? "above" : "below") +
                          " the table by more than 3 sigma at " +
-                         Span(c.variable, rows[i]->x, rows[j]->x) + " (" +
+                         RangeText(c.variable, rows[i]->x, rows[j]->x) + " (" +
                          std::to_string(j - i + 1) + (j == i ? " row" : " rows") + ")");
     i = j + 1;
   }
