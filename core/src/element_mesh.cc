@@ -30,15 +30,21 @@ void ElementMesh::Add(const Eigen::Vector3d& centroid, double element_area,
   ny.push_back(normal.y());
   nz.push_back(normal.z());
   boundary.push_back(is_boundary ? 1 : 0);
+  max_area = std::max(max_area, element_area);
+  max_centroid2 = std::max(max_centroid2, centroid.squaredNorm());
 }
 
 void ElementMesh::FinishGeometry() {
   total_area = 0.0;
   magnus_radius = 0.0;
+  max_area = 0.0;
+  max_centroid2 = 0.0;
   for (std::size_t e = 0; e < size(); ++e) {
     total_area += area[e];
-    magnus_radius =
-        std::max(magnus_radius, std::sqrt(cx[e] * cx[e] + cy[e] * cy[e] + cz[e] * cz[e]));
+    const double c2 = cx[e] * cx[e] + cy[e] * cy[e] + cz[e] * cz[e];
+    magnus_radius = std::max(magnus_radius, std::sqrt(c2));
+    max_area = std::max(max_area, area[e]);
+    max_centroid2 = std::max(max_centroid2, c2);
   }
 }
 

@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "aerofit/core/element_jacobian.h"
@@ -94,6 +96,58 @@ TEST(ElementLoop, EqualsTheTextbookSumsToRounding) {
   // Both sides of the band are exercised.
   EXPECT_GT(inside, 100);
   EXPECT_GT(outside, 100 * inside / 10);
+}
+
+// The double loop (AccumulateElementsDouble: on x86 with GCC, vectors of
+// cells that skip the band's width where no cell can be in the band)
+// against the generic loop on the scalar type, on meshes of 1056, 65 and 21
+// cells (the last two end in a partial vector), in states whose vectors of 8
+// have all, some or none of their cells in the band, and in degenerate flow.
+TEST(ElementLoop, DoubleLoopEqualsTheGenericLoop) {
+  const ElementMesh meshes[] = {MakeDiscMesh(0.1375, 0.025, 16, 66), MakeDiscMesh(0.1, 0.02, 5, 13),
+                                MakeDiscMesh(0.13, 0.025, 3, 7)};
+  std::mt19937 rng(23);
+  std::normal_distribution<double> g(0.0, 1.0);
+  int all_in = 0, some_in = 0, none_in = 0;
+  for (const ElementMesh& mesh : meshes) {
+    for (int trial = 0; trial < 60; ++trial) {
+      // Fast flight, slow flight with spin (wide bands), face-on and no flow.
+      const double speed = trial % 3 == 2 ? 0.01 : 12.0;
+      Vec3<double> U(speed * g(rng), speed * g(rng), 4.0 * g(rng));
+      Vec3<double> w(3.0 * g(rng), 3.0 * g(rng), 60.0 * g(rng));
+      Vec3<double> up = Vec3<double>(0.3 * g(rng), 0.3 * g(rng), 1.0).normalized();
+      if (trial == 0) U = Vec3<double>(0.0, 0.0, 10.0), w.setZero(), up = Vec3<double>::UnitZ();
+      if (trial == 1) U.setZero(), w.setZero();
+      ElementSums<double> lib, generic;
+      AccumulateElementsDouble(mesh, U, w, up, true, LiftSign::kCellAverage, &lib);
+      ElementLoop<LiftRule::kCellAverage, double>(mesh, U, w, up, &generic);
+      const Vec3<double>* a[4] = {&lib.drag_u, &lib.drag_cu, &lib.lift_n, &lib.lift_cn};
+      const Vec3<double>* b[4] = {&generic.drag_u, &generic.drag_cu, &generic.lift_n,
+                                  &generic.lift_cn};
+      // Relative to each sum, or for a moment that vanishes by symmetry to
+      // its force times the body's radius.
+      for (int k = 0; k < 4; ++k) {
+        const double scale = b[k]->norm() + (k % 2 ? b[k - 1]->norm() * mesh.magnus_radius : 0.0);
+        EXPECT_LE((*a[k] - *b[k]).norm(), 1e-13 * scale)
+            << "cells " << mesh.size() << " trial " << trial << " sum " << k;
+      }
+      // How many vectors of 8 cells have cells in the band.
+      for (int e0 = 0; e0 < static_cast<int>(mesh.size()); e0 += 8) {
+        int in = 0, cells = 0;
+        for (int e = e0; e < std::min(e0 + 8, static_cast<int>(mesh.size())); ++e, ++cells) {
+          const Vec3<double> c(mesh.cx[e], mesh.cy[e], mesh.cz[e]);
+          const double n_up = (U + w.cross(c)).cross(c).dot(up);
+          in += n_up * n_up < LiftStraddleWidth2(mesh, e, U, w, up);
+        }
+        (in == cells ? all_in : in > 0 ? some_in : none_in) += 1;
+      }
+    }
+  }
+  EXPECT_GT(all_in, 3);
+  EXPECT_GT(some_in, 10);
+  EXPECT_GT(none_in, 10);
+  std::printf("vectors of 8 with all, some, none of their cells in the band: %d %d %d\n", all_in,
+              some_in, none_in);
 }
 
 }  // namespace
