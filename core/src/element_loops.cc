@@ -27,25 +27,27 @@ void GenericLoopDouble(const ElementMesh& mesh, const Vec3<double>& U, const Vec
 #if AEROFIT_HAVE_TARGET_CLONES
 
 // The band's width bounded cheaply: D^2 = A/4 |g_perp|^2 with g = a + M c
-// (StraddleGradient) is at most A/4 (|a| + |M|_F |c|)^2 <= A (ka + kc |c|^2),
-// with ka = (1 + t) |a|^2 / 4, kc = (1 + 1/t) |M|_F^2 / 4 for any t > 0
-// (t = |M|_F r / |a|, r^2 = max_centroid2, makes it tight at |c| = r). A
+// (StraddleGradient) is at most A/4 (|a| + |M| |c|)^2 <= ka A + kc A |c|^2
+// (|M| the largest eigenvalue's modulus), with ka = (1 + t) |a|^2 / 4 and
+// kc = (1 + 1/t) |M|^2 / 4 for any t > 0 (t = |M| r / |a|, r^2 =
+// max_centroid2, makes it tight at |c| = r). A
 // cell with n_up^2 above that plus `degenerate` is outside its band and
 // has a defined lift direction and up side (|n|^2 <= |u|^2 |c|^2, |u| <= |U|
 // + |w| r, n_up^2 <= |n|^2 |up|^2), so that its cell-average weight is the
 // one formula LiftWeightOverNorm takes outside the band. The factor 1 +
-// 1e-12 covers the rounding of the computed D^2 and |n|^2.
+// 1e-12 covers the rounding of the computed M, D^2 and |n|^2 (a few 1e-16).
 struct OutsideBand {
   OutsideBand(const ElementMesh& mesh, const Vec3<double>& U, const Vec3<double>& w,
               const Vec3<double>& up, const StraddleGradient<double>& g) {
     constexpr double r2 = kDegenerateRatio * kDegenerateRatio;
     constexpr double margin = 1.0 + 1e-12;
-    const double m2 = g.m00 * g.m00 + g.m11 * g.m11 + g.m22 * g.m22 +
-                      2.0 * (g.m01 * g.m01 + g.m02 * g.m02 + g.m12 * g.m12);
+    // |M|: w up^T + up w^T has eigenvalues up.w +- |up||w| and 0.
+    const double m = up.norm() * w.norm() + std::abs(up.dot(w));
+    const double m2 = m * m;
     const double a2 = g.a0 * g.a0 + g.a1 * g.a1 + g.a2 * g.a2;
     const double r = std::sqrt(mesh.max_centroid2);
     const double quarter = kCellAverageBand * kCellAverageBand * margin;
-    const double a = std::sqrt(a2), mr = std::sqrt(m2) * r;
+    const double a = std::sqrt(a2), mr = m * r;
     if (a > 0.0 && mr > 0.0) {
       ka = quarter * (1.0 + mr / a) * a2;
       kc = quarter * (1.0 + a / mr) * m2;
@@ -112,7 +114,8 @@ void AccumulateElementsDouble(const ElementMesh& mesh, const Vec3<double>& U, co
                               const Vec3<double>& up, bool with_lift, LiftSign lift_sign,
                               ElementSums<double>* sums) {
 #if AEROFIT_HAVE_TARGET_CLONES
-  if (with_lift && lift_sign == LiftSign::kCellAverage) {
+  if (with_lift && lift_sign == LiftSign::kCellAverage &&
+      mesh.area_centroid2.size() == mesh.size()) {
     static const CellAverageLoopFn loop = PickCellAverageLoop();
     loop(mesh, U, w, up, sums);
     return;

@@ -23,8 +23,9 @@ inline V Sqrt(V x) {
 // Whether every lane of x is above t (one mask test per vector).
 inline bool AllAbove(V x, V t) {
 #if AEROFIT_SIMD_W == 8
+  // No lane "not above" (NaN is not above): one kortest.
   return _mm512_cmp_pd_mask(reinterpret_cast<__m512d>(x), reinterpret_cast<__m512d>(t),
-                            _CMP_GT_OQ) == 0xff;
+                            _CMP_NGT_UQ) == 0;
 #elif AEROFIT_SIMD_W == 4
   return _mm256_movemask_pd(_mm256_cmp_pd(reinterpret_cast<__m256d>(x),
                                           reinterpret_cast<__m256d>(t), _CMP_GT_OQ)) == 0xf;
@@ -62,7 +63,8 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
   const int n = static_cast<int>(mesh.size());
   V du0{}, du1{}, du2{}, dc0{}, dc1{}, dc2{};
   V ln0{}, ln1{}, ln2{}, lc0{}, lc1{}, lc2{};
-  auto cells = [&](V c0, V c1, V c2, V A, const double* N0, const double* N1, const double* N2) {
+  auto cells = [&](V c0, V c1, V c2, V A, V Acc, const double* N0, const double* N1,
+                   const double* N2) {
     // u = U + w x c
     const V ux = Ux + wy * c2 - wz * c1;
     const V uy = Uy + wz * c0 - wx * c2;
@@ -82,13 +84,16 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
     const V n2 = nx * nx + ny * ny + nz * nz;
     const V n_up = nx * upx + ny * upy + nz * upz;
     const V nup2 = n_up * n_up;
-    const V cc = c0 * c0 + c1 * c1 + c2 * c2;
-    const V outside = A * (bound.ka + bound.kc * cc) + bound.degenerate;
+    const V outside = bound.kc * Acc + (bound.ka * A + bound.degenerate);
+    // The weight over |n| as LiftWeightOverNorm<true> computes it where a
+    // cell has lift: q = 1/(|n| max(D, |n_up|)), rq = n_up q (3 - x^2)/2.
+    auto weight = [&](V band2) {
+      const V q = 1.0 / Sqrt(n2 * band2);
+      return (n_up * q) * (1.5 - nup2 * ((0.5 * n2) * (q * q)));
+    };
     V rq;
     if (AllAbove(nup2, outside)) {
-      // Outside the band, with lift: q = 1/(|n| |n_up|), x^2 = 1 to rounding.
-      const V q = 1.0 / Sqrt(n2 * nup2);
-      rq = (n_up * q) * (1.5 - nup2 * ((0.5 * n2) * (q * q)));
+      rq = weight(nup2);  // outside the band: max(D^2, n_up^2) = n_up^2
     } else {
       const V N0v = Load(N0), N1v = Load(N1), N2v = Load(N2);
       // StraddleGradient::Width2, grouped as GCC grouped it in the generic loop.
@@ -98,13 +103,18 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
       const V gN = g0 * N0v + g1 * N1v + g2 * N2v;
       const V D2 =
           ((g2 * g2 - gN * gN) + (g0 * g0 + g1 * g1)) * (kCellAverageBand * kCellAverageBand * A);
-      // LiftWeightOverNorm<true>, lane by lane.
-      const auto has_direction = n2 > (r2 * cc) * s2;
-      const auto has_up_side = nup2 > r2 * n2;
-      const auto inside = nup2 < D2;
-      const auto has_lift = has_direction & (has_up_side | (inside & (D2 > r2 * n2)));
-      const V q = 1.0 / Sqrt(has_lift ? n2 * (inside ? D2 : nup2) : V{} + 1.0);
-      rq = has_lift ? (n_up * q) * (1.5 - nup2 * ((0.5 * n2) * (q * q))) : V{};
+      if (AllAbove(nup2, V{} + bound.degenerate)) {
+        // Every cell has lift (the degenerate-flow tests pass).
+        rq = weight(D2 > nup2 ? D2 : nup2);
+      } else {
+        // LiftWeightOverNorm<true>, lane by lane.
+        const V cc = c0 * c0 + c1 * c1 + c2 * c2;
+        const auto has_direction = n2 > (r2 * cc) * s2;
+        const auto has_up_side = nup2 > r2 * n2;
+        const auto inside = nup2 < D2;
+        const auto has_lift = has_direction & (has_up_side | (inside & (D2 > r2 * n2)));
+        rq = has_lift ? weight(inside ? D2 : nup2) : V{};
+      }
     }
     const V k = (rq * A) * s2;
     ln0 += k * nx;
@@ -116,11 +126,11 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
   };
   int e = 0;
   for (; e + W <= n; e += W) {
-    cells(Load(&mesh.cx[e]), Load(&mesh.cy[e]), Load(&mesh.cz[e]), Load(&mesh.area[e]), &mesh.nx[e],
-          &mesh.ny[e], &mesh.nz[e]);
+    cells(Load(&mesh.cx[e]), Load(&mesh.cy[e]), Load(&mesh.cz[e]), Load(&mesh.area[e]),
+          Load(&mesh.area_centroid2[e]), &mesh.nx[e], &mesh.ny[e], &mesh.nz[e]);
   }
   if (e < n) {
-    double pad[7][W] = {};
+    double pad[8][W] = {};
     for (int j = 0; j < n - e; ++j) {
       pad[0][j] = mesh.cx[e + j];
       pad[1][j] = mesh.cy[e + j];
@@ -129,8 +139,10 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
       pad[4][j] = mesh.nx[e + j];
       pad[5][j] = mesh.ny[e + j];
       pad[6][j] = mesh.nz[e + j];
+      pad[7][j] = mesh.area_centroid2[e + j];
     }
-    cells(Load(pad[0]), Load(pad[1]), Load(pad[2]), Load(pad[3]), pad[4], pad[5], pad[6]);
+    cells(Load(pad[0]), Load(pad[1]), Load(pad[2]), Load(pad[3]), Load(pad[7]), pad[4], pad[5],
+          pad[6]);
   }
   sums->drag_u += Vec3<double>(LaneSum(du0), LaneSum(du1), LaneSum(du2));
   sums->drag_cu += Vec3<double>(LaneSum(dc0), LaneSum(dc1), LaneSum(dc2));

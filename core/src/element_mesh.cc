@@ -30,8 +30,11 @@ void ElementMesh::Add(const Eigen::Vector3d& centroid, double element_area,
   ny.push_back(normal.y());
   nz.push_back(normal.z());
   boundary.push_back(is_boundary ? 1 : 0);
+  const double c2 =
+      centroid.x() * centroid.x() + centroid.y() * centroid.y() + centroid.z() * centroid.z();
+  area_centroid2.push_back(element_area * c2);
   max_area = std::max(max_area, element_area);
-  max_centroid2 = std::max(max_centroid2, centroid.squaredNorm());
+  max_centroid2 = std::max(max_centroid2, c2);
 }
 
 void ElementMesh::FinishGeometry() {
@@ -39,10 +42,12 @@ void ElementMesh::FinishGeometry() {
   magnus_radius = 0.0;
   max_area = 0.0;
   max_centroid2 = 0.0;
+  area_centroid2.resize(size());
   for (std::size_t e = 0; e < size(); ++e) {
     total_area += area[e];
     const double c2 = cx[e] * cx[e] + cy[e] * cy[e] + cz[e] * cz[e];
     magnus_radius = std::max(magnus_radius, std::sqrt(c2));
+    area_centroid2[e] = area[e] * c2;
     max_area = std::max(max_area, area[e]);
     max_centroid2 = std::max(max_centroid2, c2);
   }

@@ -43,10 +43,12 @@ struct ElementMesh {
   // prism cells or lumped);
   // 0 for surface bodies, whose reference is the projected area along V.
   double planform_area = 0.0;
-  // The largest element area and |c_e|^2: bounds the double element loop
-  // uses to skip the lift band's width for cells far from the flip line
-  // (element_loops.cc). Add keeps them; FinishGeometry recomputes them, and
-  // must be called after the arrays are edited in place.
+  // Bounds the double element loop uses to skip the lift band's width for
+  // cells far from the flip line (element_loops.cc): A_e |c_e|^2 of each
+  // element, the largest area and the largest |c_e|^2. Add keeps them;
+  // FinishGeometry recomputes them, and must be called after the arrays are
+  // edited in place.
+  std::vector<double> area_centroid2;
   double max_area = 0.0;
   double max_centroid2 = 0.0;
 
@@ -55,8 +57,8 @@ struct ElementMesh {
   // Appends one element.
   void Add(const Eigen::Vector3d& centroid, double element_area, const Eigen::Vector3d& normal,
            bool is_boundary = false);
-  // Recomputes total_area, magnus_radius, max_area and max_centroid2 from
-  // the elements.
+  // Recomputes total_area, magnus_radius and the loop's bounds
+  // (area_centroid2, max_area, max_centroid2) from the elements.
   void FinishGeometry();
   // The area of the body's shadow on a plane normal to `direction`:
   // 1/2 sum_e A_e |n_e . d| for a closed surface (MODEL.md section 9).
