@@ -12,6 +12,7 @@
 
 #include "aerofit/fit/fit.h"
 #include "aerofit/fit/observations.h"
+#include "cpu_clock.h"
 
 namespace aerofit {
 namespace {
@@ -54,26 +55,19 @@ Observations FrisbeeTrack() {
   return obs;
 }
 
-// CPU seconds of this process (the benchmarks run on one thread): the
-// ratios below hold while other processes share the cores.
-double ThreadSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // Seconds per double flight of `s` to the ground (its own integrator
-// options), timed for about 0.3 s: the unit of a fit's cost.
+// options), timed for about 0.3 s of CPU: the unit of a fit's cost (CPU
+// time, so that the ratios hold while other processes share the cores).
 double FlightSeconds(const Scenario& s) {
   const FlightModel<double> model = s.Model();
   long n = 0;
-  const double t0 = ThreadSeconds();
+  const double t0 = ProcessCpuSeconds();
   double elapsed = 0.0;
   do {
     const FlightResult<double> r = SimulateFlight(model, s.launch, s.options);
     benchmark::DoNotOptimize(r.end.state.p_W);
     ++n;
-    elapsed = (ThreadSeconds() - t0);
+    elapsed = (ProcessCpuSeconds() - t0);
   } while (elapsed < 0.3);
   return elapsed / static_cast<double>(n);
 }
@@ -94,9 +88,9 @@ void BM_FitFrisbeeTrack(benchmark::State& state, bool numeric) {
   s.start_factor = 1.2;
   s.verbose = std::getenv("AEROFIT_BENCH_VERBOSE") != nullptr;
   FitResult r;
-  const double t0 = ThreadSeconds();
+  const double t0 = ProcessCpuSeconds();
   for (auto _ : state) r = FitObservations({obs}, s);
-  const double fit = (ThreadSeconds() - t0) / static_cast<double>(state.iterations());
+  const double fit = (ProcessCpuSeconds() - t0) / static_cast<double>(state.iterations());
   state.counters["flight_equivalents"] = fit / FlightSeconds(reference);
   state.counters["flight_equivalents_dopri5"] = fit / FlightSeconds(reference_dopri5);
   state.counters["converged"] = r.converged;
@@ -119,7 +113,7 @@ void BM_FitPaper(benchmark::State& state) {
   const Observations frisbee = LoadObservations(dir + "frisbee.json");
   long sims = 0;
   Scenario reference = LoadScenario(std::string(AEROFIT_SOURCE_DIR) + "/datasets/paper/F2.json");
-  const double t0 = ThreadSeconds();
+  const double t0 = ProcessCpuSeconds();
   for (auto _ : state) {
     const FitResult a = FitObservations({balls}, FitSettings{});
     const FitResult b = FitObservations({frisbee}, FitSettings{});
@@ -127,7 +121,7 @@ void BM_FitPaper(benchmark::State& state) {
     state.counters["iterations_balls"] = a.iterations;
     state.counters["iterations_frisbee"] = b.iterations;
   }
-  const double fit = (ThreadSeconds() - t0) / static_cast<double>(state.iterations());
+  const double fit = (ProcessCpuSeconds() - t0) / static_cast<double>(state.iterations());
   state.counters["simulations"] = static_cast<double>(sims);
   state.counters["flight_equivalents"] = fit / FlightSeconds(reference);
   reference.options.integrator = IntegratorOptions::Dopri5();

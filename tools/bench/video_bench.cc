@@ -20,8 +20,10 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <thread>
 
 #include "aerofit/core/scenario.h"
 #include "aerofit/fit/clip_fit.h"
@@ -30,6 +32,7 @@
 #include "aerofit/vision/tracker.h"
 #include "aerofit/vision/video_sink.h"
 #include "aerofit/vision/video_source.h"
+#include "cpu_clock.h"
 
 namespace aerofit {
 namespace {
@@ -90,9 +93,10 @@ void TrackFromFile(benchmark::State& state, bool window, double frame_cache_mb =
   cv::setNumThreads(-1);  // the default, as in the program
   const std::string& clip = LobClip();
   using Clock = std::chrono::steady_clock;
-  double decode_s = 0, track_s = 0;
+  double decode_s = 0, track_s = 0, decode_cpu_s = 0, track_cpu_s = 0;
   int frames = 0, detected = 0;
   for (auto _ : state) {
+    const double c0 = ProcessCpuSeconds();
     const Clock::time_point t0 = Clock::now();
     {
       auto source = VideoSource::Open(clip);
@@ -101,6 +105,7 @@ void TrackFromFile(benchmark::State& state, bool window, double frame_cache_mb =
       while (source->Read(&f)) ++frames;
     }
     const Clock::time_point t1 = Clock::now();
+    const double c1 = ProcessCpuSeconds();
     {
       auto source = VideoSource::Open(clip);
       TrackerOptions options;
@@ -110,13 +115,24 @@ void TrackFromFile(benchmark::State& state, bool window, double frame_cache_mb =
       detected = track.CountStatus(TrackStatus::kDetected);
     }
     const Clock::time_point t2 = Clock::now();
+    const double c2 = ProcessCpuSeconds();
     decode_s += std::chrono::duration<double>(t1 - t0).count();
     track_s += std::chrono::duration<double>(t2 - t1).count();
+    decode_cpu_s += c1 - c0;
+    track_cpu_s += c2 - c1;
   }
   const double runs = static_cast<double>(state.iterations());
   state.counters["decode_fps"] = frames * runs / decode_s;
   state.counters["track_fps"] = frames * runs / track_s;
   state.counters["ratio"] = track_s / decode_s;
+  // The cores each used (CPU of all the process's threads over wall), and
+  // the least ratio the tracking's CPU allows on this machine's cores:
+  // tracking (its own decoding included) cannot take less wall time than
+  // its CPU spread over every core.
+  state.counters["decode_cores"] = decode_cpu_s / decode_s;
+  state.counters["track_cores"] = track_cpu_s / track_s;
+  state.counters["ratio_floor"] =
+      track_cpu_s / (static_cast<double>(std::thread::hardware_concurrency()) * decode_s);
   state.counters["frames"] = frames;
   state.counters["detected"] = detected;
 }

@@ -19,6 +19,7 @@
 #include "../../core/src/target_clones.h"
 #include "aerofit/core/flight.h"
 #include "aerofit/core/scenario.h"
+#include "cpu_clock.h"
 
 namespace aerofit {
 namespace {
@@ -259,14 +260,6 @@ void BM_ElementLoopRatios(benchmark::State& state, const std::string& id) {
 }
 BENCHMARK_CAPTURE(BM_ElementLoopRatios, disc_1056, std::string("F1"))->MinTime(1.0);
 
-// CPU seconds of this process (the benchmarks run on one thread): the
-// ratios below hold while other processes share the cores.
-double ThreadSeconds() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // The landing of a converged flight (DOP853 at 1e-11, about 50 000
 // evaluations for F1): what a flight's landing error is measured against.
 const Vec3<double>& ConvergedLanding(const std::string& id) {
@@ -289,7 +282,7 @@ double WrenchSeconds(const FlightModel<T>& model, const LaunchConditions<T>& lau
   const Mat3<T> R = s0.R_WB();
   Vec3<T> force, moment;
   long n = 0;
-  const double t0 = ThreadSeconds();
+  const double t0 = ProcessCpuSeconds();
   double elapsed = 0.0;
   do {
     for (int i = 0; i < 64; ++i) {
@@ -298,7 +291,7 @@ double WrenchSeconds(const FlightModel<T>& model, const LaunchConditions<T>& lau
       benchmark::DoNotOptimize(moment);
     }
     n += 64;
-    elapsed = (ThreadSeconds() - t0);
+    elapsed = (ProcessCpuSeconds() - t0);
   } while (elapsed < seconds);
   return elapsed / static_cast<double>(n);
 }
@@ -314,12 +307,12 @@ void BM_Flight(benchmark::State& state, const std::string& id, IntegratorMethod 
   const Vec3<double> converged = ConvergedLanding(id);
   const FlightModel<double> model = s.Model();
   FlightResult<double> r;
-  const double t0 = ThreadSeconds();
+  const double t0 = ProcessCpuSeconds();
   for (auto _ : state) {
     r = SimulateFlight(model, s.launch, s.options);
     benchmark::DoNotOptimize(r.end.state.p_W);
   }
-  const double flight = (ThreadSeconds() - t0) / static_cast<double>(state.iterations());
+  const double flight = (ProcessCpuSeconds() - t0) / static_cast<double>(state.iterations());
   const double wrench = WrenchSeconds(model, s.launch, 0.2);
   state.counters["evaluations"] = r.stats.evaluations;
   state.counters["steps"] = r.stats.steps;
@@ -350,12 +343,12 @@ void BM_FlightJet12(benchmark::State& state, const std::string& id, IntegratorMe
   LaunchConditions<Jet12> launch = s.launch.cast<Jet12>();
   launch.speed.v[1] = 1.0;
   FlightResult<Jet12> r;
-  const double t0 = ThreadSeconds();
+  const double t0 = ProcessCpuSeconds();
   for (auto _ : state) {
     r = SimulateFlight(model, launch, s.options);
     benchmark::DoNotOptimize(r.end.state.p_W);
   }
-  const double flight = (ThreadSeconds() - t0) / static_cast<double>(state.iterations());
+  const double flight = (ProcessCpuSeconds() - t0) / static_cast<double>(state.iterations());
   const double wrench = WrenchSeconds(model, launch, 0.2);
   state.counters["evaluations"] = r.stats.evaluations;
   state.counters["steps"] = r.stats.steps;
