@@ -19,14 +19,10 @@ class HugePages : public cv::MatAllocator {
     if (data0 != nullptr || total < kMinBytes) {
       return cv::Mat::getStdAllocator()->allocate(dims, sizes, type, data0, step, flags, usage);
     }
-    void* p =
-        mmap(nullptr, Mapped(total), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED) {
+    void* p = MapHugePages(Mapped(total));
+    if (p == nullptr) {
       return cv::Mat::getStdAllocator()->allocate(dims, sizes, type, data0, step, flags, usage);
     }
-#ifdef MADV_HUGEPAGE
-    madvise(p, Mapped(total), MADV_HUGEPAGE);
-#endif
     // Continuous rows, as OpenCV's own allocator lays them out.
     if (step != nullptr) {
       std::size_t s = CV_ELEM_SIZE(type);
@@ -46,12 +42,26 @@ class HugePages : public cv::MatAllocator {
   void deallocate(cv::UMatData* u) const override {
     if (u == nullptr) return;
     CV_Assert(u->urefcount == 0 && u->refcount == 0);
-    munmap(u->origdata, Mapped(u->size));
+    UnmapHugePages(u->origdata, Mapped(u->size));
     delete u;
   }
 };
 
 }  // namespace
+
+void* MapHugePages(std::size_t bytes) {
+  void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE,
+                 MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  if (p == MAP_FAILED) return nullptr;
+#ifdef MADV_HUGEPAGE
+  madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+  return p;
+}
+
+void UnmapHugePages(void* p, std::size_t bytes) {
+  if (p != nullptr) munmap(p, bytes);
+}
 
 cv::MatAllocator* HugePageAllocator() {
   static HugePages* const allocator = new HugePages;  // never destroyed: Mats may outlive statics

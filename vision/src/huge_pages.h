@@ -5,6 +5,7 @@
 #ifndef AEROFIT_VISION_SRC_HUGE_PAGES_H_
 #define AEROFIT_VISION_SRC_HUGE_PAGES_H_
 
+#include <cstddef>
 #include <opencv2/core.hpp>
 
 namespace aerofit {
@@ -14,6 +15,13 @@ namespace aerofit {
 // (madvise; the system may refuse), and leaves smaller ones, and any it
 // could not map, to OpenCV's. The pixels are the same either way.
 cv::MatAllocator* HugePageAllocator();
+
+// `bytes` of fresh memory that asks for huge pages (mmap, then madvise; the
+// system may refuse the huge pages and still give the memory), nullptr if
+// it cannot be mapped. MAP_NORESERVE: a block reserved for frames that
+// may not come costs nothing until it is touched. Free with UnmapHugePages.
+void* MapHugePages(std::size_t bytes);
+void UnmapHugePages(void* p, std::size_t bytes);
 
 }  // namespace aerofit
 

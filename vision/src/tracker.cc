@@ -1,7 +1,5 @@
 #include "aerofit/vision/tracker.h"
 
-#include <sys/mman.h>
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <atomic>
@@ -20,6 +18,7 @@
 #include "aerofit/vision/arcs.h"
 #include "aerofit/vision/background_model.h"
 #include "aerofit/vision/track_noise.h"
+#include "huge_pages.h"
 
 namespace aerofit {
 namespace {
@@ -698,15 +697,8 @@ class SampleStore {
     if (base_ == nullptr && !failed_) {
       frame_bytes_ = frame_bytes;
       bytes_ = frame_bytes * used_.size();
-      void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-      if (p == MAP_FAILED) {
-        failed_ = true;
-      } else {
-        base_ = static_cast<uchar*>(p);
-#ifdef MADV_HUGEPAGE
-        madvise(base_, bytes_, MADV_HUGEPAGE);
-#endif
-      }
+      base_ = static_cast<uchar*>(MapHugePages(bytes_));
+      failed_ = base_ == nullptr;
     }
     const auto slot = std::find(used_.begin(), used_.end(), false);
     if (base_ == nullptr || frame_bytes != frame_bytes_ || slot == used_.end()) {
@@ -720,7 +712,7 @@ class SampleStore {
   }
   // Frees the block: no sample from Copy is used any more.
   void Unmap() {
-    if (base_ != nullptr) munmap(base_, bytes_);
+    UnmapHugePages(base_, bytes_);
     base_ = nullptr;
     failed_ = true;
   }
@@ -744,9 +736,7 @@ class SampleStore {
 class FrameCache {
  public:
   explicit FrameCache(std::size_t bytes) : bytes_(bytes) {}
-  ~FrameCache() {
-    if (base_ != nullptr) munmap(base_, bytes_);
-  }
+  ~FrameCache() { UnmapHugePages(base_, bytes_); }
   FrameCache(const FrameCache&) = delete;
   FrameCache& operator=(const FrameCache&) = delete;
 
@@ -757,14 +747,7 @@ class FrameCache {
     const cv::Mat& image = frame.image;
     const std::size_t frame_bytes = image.total() * image.elemSize();
     if (base_ == nullptr && bytes_ >= frame_bytes) {
-      void* p = mmap(nullptr, bytes_, PROT_READ | PROT_WRITE,
-                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-      if (p != MAP_FAILED) {
-        base_ = static_cast<uchar*>(p);
-#ifdef MADV_HUGEPAGE
-        madvise(base_, bytes_, MADV_HUGEPAGE);
-#endif
-      }
+      base_ = static_cast<uchar*>(MapHugePages(bytes_));
     }
     if (base_ == nullptr || !image.isContinuous() || used_ + frame_bytes > bytes_ ||
         (!frames_.empty() &&
