@@ -128,11 +128,11 @@ inline void DragJacobian(const ElementMesh& mesh, const Vec3<double>& U, const V
 // lift factors k = A |u|^2 rq, alpha = 2 A rq, beta = k/|n|^2, and with
 // the cell-average sign n_up^2 - D^2 (negative inside the band). In a loop
 // of their own their latency overlaps across cells; inside the long
-// accumulating loop they stalled it. With t = |n| max(D, |n_up|) (t = |n|
-// for the plain sign) one division r = 1/(|u| t) gives both 1/|u| = r t
-// and q = 1/t = r |u|, from which rq is LiftWeightOverNorm's formula. The
-// arguments are __restrict: the stores cannot touch the mesh, so that the
-// loop vectorises without run-time alias checks.
+// accumulating loop they stalled it. With t = |n| D inside the cell-average
+// band and t = |n| outside it and for the plain sign, one division r = 1/(|u| t) gives both 1/|u| =
+// r t and q = 1/t = r |u|, from which rq is LiftWeightOverNorm's formula. The arguments are
+// __restrict: the stores cannot touch the mesh, so that the loop vectorises without run-time alias
+// checks.
 template <bool kCellAverageSign>
 inline void CellFactors(int n, const double* __restrict cx, const double* __restrict cy,
                         const double* __restrict cz, const double* __restrict A,
@@ -163,13 +163,13 @@ inline void CellFactors(int n, const double* __restrict cx, const double* __rest
     const double nup2 = n_up * n_up;
     const bool has_direction = n2 > (r2 * cc) * s2;
     const bool has_up_side = nup2 > r2 * n2;
-    bool has_lift;
-    double band;  // max(D^2, n_up^2), or 1 for the plain sign
+    bool has_lift, inside = false;
+    double band;  // D^2 inside the cell-average band, else 1 (the sign)
     if constexpr (kCellAverageSign) {
       const double D2 = grad.Width2(c0, c1, c2, Nx[e], Ny[e], Nz[e], A[e]);
-      const bool inside = nup2 < D2;
+      inside = nup2 < D2;
       has_lift = has_direction & (has_up_side | (inside & (D2 > r2 * n2)));
-      band = inside ? D2 : nup2;
+      band = inside ? D2 : 1.0;
       f_excess[e] = nup2 - D2;
     } else {
       has_lift = has_direction & has_up_side;
@@ -183,7 +183,8 @@ inline void CellFactors(int n, const double* __restrict cx, const double* __rest
     double rq;
     if constexpr (kCellAverageSign) {
       const double x2 = nup2 * n2 * (q * q);
-      rq = has_lift ? n_up * q * (1.5 - 0.5 * x2) : 0.0;
+      const double sign = n_up < 0 ? -q : q;
+      rq = has_lift ? (inside ? n_up * q * (1.5 - 0.5 * x2) : sign) : 0.0;
     } else {
       rq = has_lift ? (n_up < 0 ? -q : q) : 0.0;
     }

@@ -47,7 +47,7 @@ inline double LaneSum(V v) {
 
 // element_loops.h's ElementLoop<LiftRule::kCellAverage>, W cells at a
 // time: a vector whose cells all have n_up^2 > T (OutsideBandThreshold)
-// takes the weight's outside-band formula, without the band's width and the
+// takes the weight's outside-band formula, the sign, without the band's width and the
 // degenerate-flow tests; the others take LiftWeightOverNorm<true> whole.
 // Both give LiftWeightOverNorm's value. The last, partial vector is padded
 // with cells of zero area at c = 0, which add nothing.
@@ -86,14 +86,17 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
     const V nup2 = n_up * n_up;
     const V outside = bound.kc * Acc + (bound.ka * A + bound.degenerate);
     // The weight over |n| as LiftWeightOverNorm<true> computes it where a
-    // cell has lift: q = 1/(|n| max(D, |n_up|)), rq = n_up q (3 - x^2)/2.
-    auto weight = [&](V band2) {
-      const V q = 1.0 / Sqrt(n2 * band2);
-      return (n_up * q) * (1.5 - nup2 * ((0.5 * n2) * (q * q)));
+    // cell has lift: outside the band rq = +-1/|n|, inside q = 1/(|n| D)
+    // and rq = n_up q (3 - x^2)/2.
+    auto weight = [&](auto inside, V D2) {
+      const V q = 1.0 / Sqrt(inside ? n2 * D2 : n2);
+      const V sign = n_up < 0.0 ? -q : q;
+      return inside ? (n_up * q) * (1.5 - nup2 * ((0.5 * n2) * (q * q))) : sign;
     };
     V rq;
     if (AllAbove(nup2, outside)) {
-      rq = weight(nup2);  // outside the band: max(D^2, n_up^2) = n_up^2
+      const V q = 1.0 / Sqrt(n2);  // outside the band: the sign
+      rq = n_up < 0.0 ? -q : q;
     } else {
       const V N0v = Load(N0), N1v = Load(N1), N2v = Load(N2);
       // StraddleGradient::Width2, grouped as GCC grouped it in the generic loop.
@@ -105,7 +108,7 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
           ((g2 * g2 - gN * gN) + (g0 * g0 + g1 * g1)) * (kCellAverageBand * kCellAverageBand * A);
       if (AllAbove(nup2, V{} + bound.degenerate)) {
         // Every cell has lift (the degenerate-flow tests pass).
-        rq = weight(D2 > nup2 ? D2 : nup2);
+        rq = weight(nup2 < D2, D2);
       } else {
         // LiftWeightOverNorm<true>, lane by lane.
         const V cc = c0 * c0 + c1 * c1 + c2 * c2;
@@ -113,7 +116,7 @@ __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec
         const auto has_up_side = nup2 > r2 * n2;
         const auto inside = nup2 < D2;
         const auto has_lift = has_direction & (has_up_side | (inside & (D2 > r2 * n2)));
-        rq = has_lift ? weight(inside ? D2 : nup2) : V{};
+        rq = has_lift ? weight(inside, D2) : V{};
       }
     }
     const V k = (rq * A) * s2;

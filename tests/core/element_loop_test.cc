@@ -150,5 +150,23 @@ TEST(ElementLoop, DoubleLoopEqualsTheGenericLoop) {
               some_in, none_in);
 }
 
+// Outside the band the cell-average weight over |n| is the sign over |n|
+// exactly (MODEL.md 4: sign(x) for |x| >= 1), as the vector loop computes
+// it; at the band's edge the inside formula meets it, and inside it is
+// x (3 - x^2) / 2 over |n|.
+TEST(ElementLoop, OutsideTheBandTheWeightIsTheSignOverTheNorm) {
+  const double s2 = 9.0, n2 = 2.0, c2 = 0.01, D2 = 0.25;
+  for (const double n_up : {0.7, -0.7, 0.5000001, -1.3}) {
+    const double rq = LiftWeightOverNorm<true>(s2, n2, n_up, c2, D2);
+    EXPECT_EQ(rq, (n_up < 0 ? -1.0 : 1.0) / std::sqrt(n2)) << n_up;
+  }
+  // Just inside the edge |n_up| = D = 0.5: within rounding of the sign.
+  const double edge = LiftWeightOverNorm<true>(s2, n2, 0.4999999, c2, D2);
+  EXPECT_NEAR(edge, 1.0 / std::sqrt(n2), 1e-12);
+  const double x = 0.2 / 0.5;
+  EXPECT_NEAR(LiftWeightOverNorm<true>(s2, n2, -0.2, c2, D2), -x * (3 - x * x) / 2 / std::sqrt(n2),
+              1e-15);
+}
+
 }  // namespace
 }  // namespace aerofit

@@ -90,11 +90,12 @@ enum class LiftRule { kNone, kSign, kCellAverage };
 // n_up = n . up or the cell-average weight; its lift sum term is
 // A |u|^2 rq n (n = u x c), and 0 where it has no lift (rq = 0). s2 = |u|^2,
 // n2 = |n|^2, c2 = |c|^2, D2 = LiftStraddleWidth2 (cell average only).
-// Inside the band the weight is x (3 - x^2) / 2 with x = n_up / D; outside
-// it is the sign, which is the same formula with x = n_up / |n_up|. So with
-// q = 1 / (|n| max(D, |n_up|)) and x^2 = n_up^2 |n|^2 q^2, rq = n_up q
-// (3 - x^2) / 2 on both sides: one square root and one division, as for
-// the plain sign.
+// Inside the band the weight is x (3 - x^2) / 2 with x = n_up / D, so
+// that with q = 1 / (|n| D) and x^2 = n_up^2 |n|^2 q^2, rq = n_up q (3 -
+// x^2) / 2; outside it is the sign, rq = +-q with q = 1 / |n|. Either way
+// one square root and one division, as for the plain sign. (Outside, the
+// inside formula with D = |n_up| gives the same to rounding, but costs the
+// vector loop, element_loops_simd.inc, 7 more operations a cell.)
 template <bool kCellAverageSign, typename T>
 inline T LiftWeightOverNorm(const T& s2, const T& n2, const T& n_up, double c2, const T& D2) {
   using std::sqrt;
@@ -115,9 +116,10 @@ inline T LiftWeightOverNorm(const T& s2, const T& n2, const T& n_up, double c2, 
   if constexpr (kCellAverageSign) {
     const bool inside = nup2 < D2;
     const bool has_lift = has_direction & (has_up_side | (inside & (D2 > T(r2) * n2)));
-    const T q = T(1) / sqrt(has_lift ? T(n2 * (inside ? D2 : nup2)) : T(1));
+    const T q = T(1) / sqrt(has_lift ? (inside ? T(n2 * D2) : n2) : T(1));
     const T x2 = nup2 * n2 * (q * q);
-    return has_lift ? T(n_up * q * (T(1.5) - T(0.5) * x2)) : T(0);
+    const T sign = n_up < T(0) ? T(-q) : q;
+    return has_lift ? (inside ? T(n_up * q * (T(1.5) - T(0.5) * x2)) : sign) : T(0);
   } else {
     const bool has_lift = has_direction & has_up_side;
     const T q = T(1) / sqrt(has_lift ? n2 : T(1));
