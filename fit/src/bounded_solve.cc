@@ -26,15 +26,7 @@ ceres::CallbackReturnType NegligibleProgressCallback::operator()(
   const bool small_gain = it.step_is_successful && it.cost_change >= 0.0 &&
                           it.cost_change < kCostChange && it.relative_decrease > 0.25;
   const bool small_prediction = predicted >= 0.0 && predicted < kCostChange;
-  bool small = small_gain || small_prediction;
-  if (it.step_is_successful) {
-    // An accepted step counts only while the gains shrink: steady small
-    // gains are a solve creeping along a valley at a small trust region
-    // (every step small because the region is), not one at its minimum.
-    small = small && it.cost_change <= kShrink * last_gain_;
-    last_gain_ = it.cost_change;
-  }
-  small = small && it.cost > 1.0;
+  const bool small = it.cost > 1.0 && (small_gain || small_prediction);
   small_steps_ = small ? small_steps_ + 1 : 0;
   return small_steps_ >= 2 ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
 }

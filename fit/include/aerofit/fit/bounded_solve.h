@@ -22,7 +22,6 @@
 #include <ceres/ceres.h>
 
 #include <functional>
-#include <limits>
 #include <string>
 #include <vector>
 
@@ -56,26 +55,16 @@ class BoundHitCallback : public ceres::IterationCallback {
 // parameters; on noisy data (chi2 of order the number of residuals) they
 // keep the solver chasing changes far below the noise (and with the
 // centroid lift sign, chi2 itself is rough by 0.01-0.05 on a spinning disc;
-// docs/MODEL_NOTES.md). An accepted step counts only if its gain is at most
-// half the last accepted step's: a solve creeping along a long valley at a
-// small trust region gains a steady 0.01-0.05 a step for hundreds of steps
-// (the polished SpinDOE spline fit, docs/REAL_DATA.md, stopped 800 in chi2
-// short of its minimum), while one near its minimum gains less each step.
-// Only when cost > 1: noise-free data (cost -> 0) still converge to Ceres'
-// tolerances.
+// docs/MODEL_NOTES.md). Only when cost > 1: noise-free data (cost -> 0)
+// still converge to Ceres' tolerances.
 class NegligibleProgressCallback : public ceres::IterationCallback {
  public:
   static constexpr double kCostChange = 1e-2;  // cost = chi2 / 2
-  static constexpr double kShrink = 0.5;
-  void Reset() {
-    small_steps_ = 0;
-    last_gain_ = std::numeric_limits<double>::infinity();
-  }
+  void Reset() { small_steps_ = 0; }
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override;
 
  private:
   int small_steps_ = 0;
-  double last_gain_ = std::numeric_limits<double>::infinity();
 };
 
 // The solver's first trust-region radius (bounded_solve.cc).
