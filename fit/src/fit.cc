@@ -376,8 +376,13 @@ FitResult FitObservations(const std::vector<Observations>& observations,
 
   // 2. The solve, robustly reweighted if asked.
   BoundedSolver solver(&problem, settings);
+  // A solve that ran out of iterations, counted when another goes on from
+  // where it stopped (the last one's own status is `converged`).
+  int capped = 0;
+  auto count_capped = [&] { capped += solver.summary().termination_type == ceres::NO_CONVERGENCE; };
   const bool robust = settings.robust_loss != RobustLoss::kNone;
   for (int round = 0; round < (robust ? kMaxRobustRounds : 1); ++round) {
+    if (round > 0) count_capped();
     solver.Solve();
     if (!robust || !solver.summary().IsSolutionUsable()) break;
     if (ReweightObservations(&problem, settings.robust_loss, settings.robust_scale) <
@@ -394,6 +399,7 @@ FitResult FitObservations(const std::vector<Observations>& observations,
       if (r.moved > 0) {
         // Nuisances moved: the coefficients follow them (also after a
         // small gain, so that the solution is a stationary point again).
+        count_capped();
         solver.Solve();
         if (!solver.summary().IsSolutionUsable()) break;
         r.chi2_solved = 2.0 * problem.Cost();
@@ -405,6 +411,18 @@ FitResult FitObservations(const std::vector<Observations>& observations,
   out.iterations = solver.iterations();
   out.termination = solver.summary().message;
   out.converged = solver.converged();
+  out.capped_solves = capped;
+  if (out.converged && capped > 0) {
+    // The polished SpinDOE spline fit (docs/REAL_DATA.md): its first solve
+    // stopped at 200 iterations, and the polish went on to a minimum 800
+    // in chi2 above the one a first solve of 600 iterations reaches.
+    out.warnings.push_back(
+        std::to_string(capped) + " solve(s) stopped at the iteration limit (" +
+        std::to_string(settings.max_iterations) +
+        ") and the fit went on from there (robust or polish rounds): it may have settled in a "
+        "worse minimum than a longer solve reaches; rerun with a larger --max-iterations and "
+        "compare the chi-square");
+  }
   out.simulations = problem.counter().simulations.load();
   out.simulations_with_derivatives = problem.counter().with_derivatives.load();
   if (!solver.summary().IsSolutionUsable()) {

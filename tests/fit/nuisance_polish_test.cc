@@ -166,6 +166,39 @@ TEST(NuisancePolish, TheFitNoLongerDependsOnTheCoefficientsStart) {
   }
 }
 
+// A first solve stopped by the iteration limit, then polished to a
+// converged end, is reported converged with a warning that says so (the
+// polished SpinDOE spline fit settled 800 in chi2 above the minimum a
+// longer first solve reaches, docs/REAL_DATA.md); a fit whose solves all
+// converged has no such warning.
+TEST(NuisancePolish, ASolveStoppedByTheIterationLimitIsReported) {
+  const Observations o = Flights(150.0);
+  int warned = 0;
+  for (int cap = 10; cap <= 16; ++cap) {
+    FitSettings s;
+    s.free = {"cd", "cm"};
+    s.polish_nuisances = true;
+    s.max_iterations = cap;
+    FitResult r;
+    try {
+      r = FitObservations({o}, s);
+    } catch (const std::exception&) {
+      continue;  // a solve too short to be usable
+    }
+    bool warning = false;
+    for (const std::string& w : r.warnings) {
+      warning = warning || w.find("stopped at the iteration limit (" + std::to_string(cap) + ")") !=
+                               std::string::npos;
+    }
+    EXPECT_EQ(warning, r.converged && r.capped_solves > 0) << "cap " << cap;
+    warned += warning;
+  }
+  const FitResult full = Fit(o, true);
+  ASSERT_TRUE(full.converged);
+  EXPECT_EQ(full.capped_solves, 0);
+  EXPECT_GT(warned, 0) << "no cap gave a capped solve followed by a converged one";
+}
+
 TEST(NuisancePolish, AFitAtItsMinimumIsLeftAsItWas) {
   const Observations o = Flights();
   const FitResult plain = Fit(o, false);

@@ -186,6 +186,9 @@ struct ClassicalEstimate {
 struct FitResult {
   bool converged = false;
   std::string termination;  // Ceres' message
+  // Solves that stopped at FitSettings::max_iterations before a later one
+  // (a robust round, the polish's) went on from where they stopped.
+  int capped_solves = 0;
   double cost = 0.0;
   int iterations = 0;
   long simulations = 0;
