@@ -26,6 +26,17 @@ if [[ "$hardening" == 1 ]]; then
   phase "format check"
   bash tools/check_format.sh
 fi
+# Ninja when it is installed (tools/setup.sh installs it) and the build
+# directory is new (a directory keeps the generator it was made with; so does
+# a CMAKE_GENERATOR of the environment): Make builds a target only once the
+# targets it depends on are linked, Ninja starts every file's compile as soon
+# as its inputs exist, which keeps both cores busy where Make leaves one idle
+# (docs/HARDENING.md, "Sanitizer run").
+generator() {
+  if [[ -z "${CMAKE_GENERATOR:-}" && ! -f "$1/CMakeCache.txt" ]] && command -v ninja > /dev/null; then
+    echo "-GNinja"
+  fi
+}
 phase "Release build"
 # Through ccache when it is there (tools/setup.sh installs it): the test
 # PackageConsumerWithoutVision builds the libraries again without vision,
@@ -34,7 +45,7 @@ launcher=()
 if command -v ccache > /dev/null && [[ -z "${CMAKE_CXX_COMPILER_LAUNCHER:-}" ]]; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
+cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
 cmake --build build -j"$(nproc)"
 phase "Release tests"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
@@ -47,11 +58,13 @@ phase "ASan + UBSan build (build-asan)"
 # programs and the tools' support library are not batched (their
 # CMakeLists say why). File-local names must therefore be unique within a
 # library: the Release build above is not a unity build, this one is.
-cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+cmake -S . -B build-asan $(generator build-asan) -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
   -DCMAKE_CXX_FLAGS_DEBUG="-gline-tables-only -O1" -DAEROFIT_SANITIZE=ON \
   -DAEROFIT_BUILD_PYTHON=OFF -DCMAKE_UNITY_BUILD=ON > /dev/null
-# The program and every test program (not the benchmarks).
-mapfile -t targets < <(cmake --build build-asan --target help | sed -n 's/^\.\.\. \([a-z_]*_tests\)$/\1/p')
+# The program and every test program (not the benchmarks): `... NAME` in
+# Make's list of targets, `NAME: phony` in Ninja's.
+mapfile -t targets < <(cmake --build build-asan --target help |
+  sed -n 's/^\(\.\.\. \)\{0,1\}\([a-z_]*_tests\)\(: phony\)\{0,1\}$/\2/p')
 cmake --build build-asan -j"$(nproc)" --target aerofit "${targets[@]}"
 
 phase "ASan + UBSan tests"

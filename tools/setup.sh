@@ -4,6 +4,9 @@
 set -euo pipefail
 pkgs=(
   build-essential cmake pkg-config
+  # Ninja: tools/run_tests.sh builds with it when it is there (both cores
+  # busy to the end of each build, where Make idles one).
+  ninja-build
   # Compiler cache: the second build of the libraries (the ctest
   # PackageConsumerWithoutVision) reuses the first's objects.
   ccache
