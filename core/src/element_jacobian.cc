@@ -128,11 +128,12 @@ inline void DragJacobian(const ElementMesh& mesh, const Vec3<double>& U, const V
 // lift factors k = A |u|^2 rq, alpha = 2 A rq, beta = k/|n|^2, and with
 // the cell-average sign n_up^2 - D^2 (negative inside the band). In a loop
 // of their own their latency overlaps across cells; inside the long
-// accumulating loop they stalled it. With t = |n| D inside the cell-average
-// band and t = |n| outside it and for the plain sign, one division r = 1/(|u| t) gives both 1/|u| =
-// r t and q = 1/t = r |u|, from which rq is LiftWeightOverNorm's formula. The arguments are
-// __restrict: the stores cannot touch the mesh, so that the loop vectorises without run-time alias
-// checks.
+// accumulating loop they stalled it. With t = |n| D inside the
+// cell-average band, and t = |n| outside it and for the plain sign, one
+// division r = 1/(|u| t) gives both 1/|u| = r t and q = 1/t = r |u|, from
+// which rq is LiftWeightOverNorm's formula. The arguments are __restrict:
+// the stores cannot touch the mesh, so that the loop vectorises without
+// run-time alias checks.
 template <bool kCellAverageSign>
 inline void CellFactors(int n, const double* __restrict cx, const double* __restrict cy,
                         const double* __restrict cz, const double* __restrict A,

@@ -47,8 +47,9 @@ inline double LaneSum(V v) {
 
 // element_loops.h's ElementLoop<LiftRule::kCellAverage>, W cells at a
 // time: a vector whose cells all have n_up^2 > T (OutsideBandThreshold)
-// takes the weight's outside-band formula, the sign, without the band's width and the
-// degenerate-flow tests; the others take LiftWeightOverNorm<true> whole.
+// takes the weight's outside-band formula, the sign, without the band's
+// width and the degenerate-flow tests; the others take
+// LiftWeightOverNorm<true> whole.
 // Both give LiftWeightOverNorm's value. The last, partial vector is padded
 // with cells of zero area at c = 0, which add nothing.
 __attribute__((flatten)) void CellAverageLoop(const ElementMesh& mesh, const Vec3<double>& U,
