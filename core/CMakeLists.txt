@@ -8,6 +8,7 @@ add_library(aerofit_core
   src/element_jacobian.cc
   src/element_loops.cc
   src/element_mesh.cc
+  src/flight.cc
   src/json_input.cc
   src/lift_weight_jacobian.cc
   src/mass_properties.cc

@@ -16,6 +16,7 @@ add_library(aerofit_fit
   src/fit.cc
   src/fit_problem.cc
   src/fit_report.cc
+  src/flight_instances.cc
   src/free_parameters.cc
   src/identifiability.cc
   src/parameter_block.cc
@@ -66,6 +67,9 @@ set(in_batch 0)
 foreach(source ${fit_sources})
   if(source IN_LIST fit_reader_sources)
     set_source_files_properties(${source} PROPERTIES UNITY_GROUP readers)
+  elseif(source STREQUAL "src/flight_instances.cc")
+    # The Jet flights are the longest compile of the library: a batch of their own.
+    set_source_files_properties(${source} PROPERTIES UNITY_GROUP flights)
   else()
     set_source_files_properties(${source} PROPERTIES UNITY_GROUP solve_${batch})
     math(EXPR in_batch "${in_batch} + 1")

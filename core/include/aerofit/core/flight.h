@@ -309,6 +309,15 @@ FlightResult<T> SimulateFlight(const FlightModel<T>& model, const LaunchConditio
   return internal::Fly<T, DormandPrince853<Vector>>(model, launch, options, sample_times);
 }
 
+// The double flight is compiled once, in the library (flight.cc), not in
+// every file that simulates: a file calls that copy (the same code, built
+// with the same options). The fit library does the same for its Jets
+// (aerofit/fit/flight_instances.h).
+extern template FlightResult<double> SimulateFlight<double>(const FlightModel<double>&,
+                                                            const LaunchConditions<double>&,
+                                                            const FlightOptions&,
+                                                            const std::vector<double>&);
+
 }  // namespace aerofit
 
 #endif  // AEROFIT_CORE_FLIGHT_H_

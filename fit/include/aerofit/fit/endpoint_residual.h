@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "aerofit/fit/differentiation.h"
+#include "aerofit/fit/flight_instances.h"
 #include "aerofit/fit/launch_parameters.h"
 #include "aerofit/fit/observations.h"
 #include "aerofit/fit/residual_weights.h"

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "aerofit/fit/flight_instances.h"
 #include "aerofit/fit/launch_parameters.h"
 
 namespace aerofit {
