@@ -173,8 +173,10 @@ TEST(NuisancePolish, TheFitNoLongerDependsOnTheCoefficientsStart) {
 // converged has no such warning.
 TEST(NuisancePolish, ASolveStoppedByTheIterationLimitIsReported) {
   const Observations o = Flights(150.0);
-  int warned = 0;
-  for (int cap = 10; cap <= 16; ++cap) {
+  // Caps from 10 up, until both outcomes were seen: a capped fit that did
+  // not converge (no warning: its own status says it), and one that did.
+  int warned = 0, capped_unconverged = 0;
+  for (int cap = 10; cap <= 16 && (warned == 0 || capped_unconverged == 0); ++cap) {
     FitSettings s;
     s.free = {"cd", "cm"};
     s.polish_nuisances = true;
@@ -192,10 +194,13 @@ TEST(NuisancePolish, ASolveStoppedByTheIterationLimitIsReported) {
     }
     EXPECT_EQ(warning, r.converged && r.capped_solves > 0) << "cap " << cap;
     warned += warning;
+    capped_unconverged += !r.converged && r.capped_solves > 0;
   }
   const FitResult full = Fit(o, true);
   ASSERT_TRUE(full.converged);
   EXPECT_EQ(full.capped_solves, 0);
+  for (const std::string& w : full.warnings)
+    EXPECT_EQ(w.find("stopped at the iteration limit"), std::string::npos) << w;
   EXPECT_GT(warned, 0) << "no cap gave a capped solve followed by a converged one";
 }
 
