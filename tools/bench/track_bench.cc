@@ -69,7 +69,11 @@ void TrackFrames(benchmark::State& state, bool window) {
   int detected = 0, windowed = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    BlobDetector detector(BlobDetectorOptions{}, clip.background);
+    // As TrackVideo: the edge radius fitted for the track's candidates only,
+    // in Result (timed).
+    BlobDetectorOptions detector_options;
+    detector_options.defer_edge_fit = true;
+    BlobDetector detector(detector_options, clip.background);
     TrackerOptions options;
     options.window = window;
     Tracker tracker(options, clip.background.size());
@@ -78,10 +82,8 @@ void TrackFrames(benchmark::State& state, bool window) {
       DetectAndTrack(&detector, &tracker, clip.frames[k], static_cast<int>(k), k / 27.0);
     }
     frames += static_cast<std::int64_t>(clip.frames.size());
-    state.PauseTiming();
     detected = tracker.Result("bench", 27).CountStatus(TrackStatus::kDetected);
     windowed = tracker.windowed_frames();
-    state.ResumeTiming();
   }
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);

@@ -570,6 +570,17 @@ bool InsideAWindow(const cv::Rect& box, const std::vector<cv::Rect>& windows, cv
 
 }  // namespace
 
+void FitDeferredEdge(BlobCandidate* c) {
+  if (!c->deferred_edge) return;
+  const EdgeRadius edge = FitEdgeProfile(c->deferred_edge->profile, c->deferred_edge->guess_px);
+  if (edge.ok) {
+    c->edge_radius_px = edge.radius_px;
+    c->sigma_edge_radius_px = edge.sigma_px;
+    c->edge_axis = c->deferred_edge->axis;
+  }
+  c->deferred_edge.reset();
+}
+
 int AutoDetectionScale(int width) { return width >= 1800 ? 3 : (width >= 1280 ? 2 : 1); }
 
 double BlobCandidate::Quality() const {
@@ -881,12 +892,25 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   c.minor_px = e.minor;
   c.angle = e.angle;
   c.fill = m.H0 >= 20 ? HalfCoveredFill(m) : m.A / (std::numbers::pi * c.major_px * c.minor_px);
-  // The radius across the motion (the minor axis), from the edge.
-  const EdgeRadius edge = FitEdgeRadius(m.coverage, c.uv, e.across, c.minor_px);
-  if (edge.ok) {
-    c.edge_radius_px = edge.radius_px;
-    c.sigma_edge_radius_px = edge.sigma_px;
-    c.edge_axis = std::atan2(e.across.y(), e.across.x());
+  // The radius across the motion (the minor axis), from the edge; or its
+  // profile alone, for a fit later (FitDeferredEdge: only the track's).
+  if (options_.defer_edge_fit) {
+    c.edge_radius_px = c.sigma_edge_radius_px = c.edge_axis = 0.0;
+    c.deferred_edge.reset();
+    if (m.coverage.size() >= 9 && c.minor_px > 0.5) {
+      auto deferred = std::make_shared<DeferredEdgeFit>();
+      deferred->profile = BinEdgeProfile(m.coverage, c.uv, e.across);
+      deferred->guess_px = c.minor_px;
+      deferred->axis = std::atan2(e.across.y(), e.across.x());
+      if (deferred->profile.b.size() > 0) c.deferred_edge = std::move(deferred);
+    }
+  } else {
+    const EdgeRadius edge = FitEdgeRadius(m.coverage, c.uv, e.across, c.minor_px);
+    if (edge.ok) {
+      c.edge_radius_px = edge.radius_px;
+      c.sigma_edge_radius_px = edge.sigma_px;
+      c.edge_axis = std::atan2(e.across.y(), e.across.x());
+    }
   }
   c.sigma_px = CentroidSigma(m, e, model.sigma, options_.sigma_floor_px);
   c.colour = core.colour_sum * (1.0f / static_cast<float>(core.n));

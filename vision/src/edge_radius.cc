@@ -105,10 +105,10 @@ Eigen::VectorXd Residual(const Profile& p, double s0, double h, double* k_out) {
 
 }  // namespace
 
-EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen::Vector2d& centre,
-                         const Eigen::Vector2d& axis, double guess_px) {
-  EdgeRadius out;
-  if (pixels.size() < 9 || !(guess_px > 0.5)) return out;
+EdgeProfile BinEdgeProfile(const std::vector<CoverageSample>& pixels, const Eigen::Vector2d& centre,
+                           const Eigen::Vector2d& axis) {
+  EdgeProfile out;
+  if (pixels.size() < 9) return out;
   const Eigen::Vector2d n = axis.normalized();
   double s_min = 1e300, s_max = -1e300;
   for (const CoverageSample& c : pixels) {
@@ -116,22 +116,32 @@ EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen:
     s_min = std::min(s_min, s);
     s_max = std::max(s_max, s);
   }
-  Profile p;
-  p.s_lo = s_min - 0.5 - kBinPx;
-  const int bins = static_cast<int>(std::ceil((s_max + 0.5 + kBinPx - p.s_lo) / kBinPx));
+  const double s_lo = s_min - 0.5 - kBinPx;
+  const int bins = static_cast<int>(std::ceil((s_max + 0.5 + kBinPx - s_lo) / kBinPx));
   if (bins < 12 || bins > 20000) return out;
-  p.b = Eigen::VectorXd::Zero(bins);
-  p.centres.resize((bins + kLanes - 1) / kLanes * kLanes);
-  for (int j = 0; j < static_cast<int>(p.centres.size()); ++j) p.centres[j] = p.Centre(j);
+  out.s_lo = s_lo;
+  out.b = Eigen::VectorXd::Zero(bins);
   // Each pixel's coverage spread uniformly over its footprint [s - 0.5, s + 0.5].
   for (const CoverageSample& c : pixels) {
-    const double a = (c.uv - centre).dot(n) - 0.5 - p.s_lo;
+    const double a = (c.uv - centre).dot(n) - 0.5 - s_lo;
     const int j0 = static_cast<int>(std::floor(a / kBinPx));
     for (int j = std::max(j0, 0); j <= std::min(j0 + 4, bins - 1); ++j) {
       const double lo = std::max(a, j * kBinPx), hi = std::min(a + 1.0, (j + 1) * kBinPx);
-      if (hi > lo) p.b[j] += c.alpha * (hi - lo);
+      if (hi > lo) out.b[j] += c.alpha * (hi - lo);
     }
   }
+  return out;
+}
+
+EdgeRadius FitEdgeProfile(const EdgeProfile& profile, double guess_px) {
+  EdgeRadius out;
+  const int bins = static_cast<int>(profile.b.size());
+  if (bins == 0 || !(guess_px > 0.5)) return out;
+  Profile p;
+  p.s_lo = profile.s_lo;
+  p.b = profile.b;
+  p.centres.resize((bins + kLanes - 1) / kLanes * kLanes);
+  for (int j = 0; j < static_cast<int>(p.centres.size()); ++j) p.centres[j] = p.Centre(j);
   // Gauss-Newton in (s0, h), k eliminated. The residual the line search
   // accepts is the next iteration's: s0 + step[0] there and s0 += step[0]
   // after it are the same sum, so it is kept rather than computed again.
@@ -192,6 +202,12 @@ EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen:
   out.residual_rms = std::sqrt(var_res) / kBinPx;
   out.sigma_px = std::sqrt(kCalibration * kBinCorrelation * cov(1, 1) + kFloorPx * kFloorPx);
   return out;
+}
+
+EdgeRadius FitEdgeRadius(const std::vector<CoverageSample>& pixels, const Eigen::Vector2d& centre,
+                         const Eigen::Vector2d& axis, double guess_px) {
+  if (pixels.size() < 9 || !(guess_px > 0.5)) return EdgeRadius();
+  return FitEdgeProfile(BinEdgeProfile(pixels, centre, axis), guess_px);
 }
 
 }  // namespace aerofit

@@ -525,10 +525,13 @@ Track Tracker::Result(const std::string& video, double fps) const {
     tf.status = TrackStatus::kDetected;
     tf.uv = o.candidate.uv;
     tf.sigma_px = std::hypot(o.candidate.sigma_px, blur_sigma[i]);
-    if (o.candidate.edge_radius_px > 0) {
-      tf.radius_px = o.candidate.edge_radius_px;
-      tf.sigma_radius_px = o.candidate.sigma_edge_radius_px;
-      tf.radius_axis_deg = o.candidate.edge_axis * 180.0 / std::numbers::pi;
+    // The edge fit the detector left to the track (defer_edge_fit).
+    BlobCandidate fitted = o.candidate;
+    FitDeferredEdge(&fitted);
+    if (fitted.edge_radius_px > 0) {
+      tf.radius_px = fitted.edge_radius_px;
+      tf.sigma_radius_px = fitted.sigma_edge_radius_px;
+      tf.radius_axis_deg = fitted.edge_axis * 180.0 / std::numbers::pi;
     } else {
       // No edge fit (a blob found again near its prediction): the area's
       // radius, with an uncertainty that says so.
@@ -856,7 +859,10 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
   const cv::Mat background = MedianImage(samples);
   samples.clear();
   store.Unmap();
-  BlobDetector detector(options.detector, background);
+  // Only the track's candidates need their edge radius (Tracker::Result).
+  BlobDetectorOptions detector_options = options.detector;
+  detector_options.defer_edge_fit = true;
+  BlobDetector detector(detector_options, background);
   Tracker tracker(options, background.size());
   int k = 0;
   frame = VideoFrame{};

@@ -38,14 +38,25 @@
 #define AEROFIT_VISION_BLOB_DETECTOR_H_
 
 #include <Eigen/Core>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <vector>
 
 #include "aerofit/vision/background_model.h"
 #include "aerofit/vision/colour_model.h"
+#include "aerofit/vision/edge_radius.h"
 
 namespace aerofit {
+
+// What the edge-radius fit of a candidate needs when it is deferred
+// (BlobDetectorOptions::defer_edge_fit): the binned profile, the first
+// radius and the axis.
+struct DeferredEdgeFit {
+  EdgeProfile profile;
+  double guess_px = 0.0;  // the moment ellipse's minor semi-axis
+  double axis = 0.0;      // as BlobCandidate::edge_axis
+};
 
 struct BlobCandidate {
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();  // px, full resolution
@@ -56,6 +67,9 @@ struct BlobCandidate {
   // the motion; edge_radius.h), its sigma, and that axis [rad from +u, in
   // (-pi/2, pi/2]]; 0 when the fit failed.
   double edge_radius_px = 0.0, sigma_edge_radius_px = 0.0, edge_axis = 0.0;
+  // With BlobDetectorOptions::defer_edge_fit, the fit still to be made
+  // (FitDeferredEdge), the three above 0 until then; null otherwise.
+  std::shared_ptr<const DeferredEdgeFit> deferred_edge;
   double major_px = 0.0, minor_px = 0.0;  // semi-axes of the moment ellipse
   double angle = 0.0;                     // of the major axis [rad]
   double fill = 0.0;                      // area / moment-ellipse area
@@ -79,7 +93,16 @@ struct BlobDetectorOptions {
   double sigma_floor_px = 0.03;  // perspective and the rest (see 3. above)
   double background_rate = 0.02;
   std::optional<ColourModel> colour;
+  // Bin each candidate's edge profile but leave the fit of its radius to
+  // FitDeferredEdge (BlobCandidate::deferred_edge): the tracker fits only
+  // its track's candidates (TrackVideo), which gives the same doubles.
+  bool defer_edge_fit = false;
 };
+
+// Makes the edge-radius fit a candidate's detector deferred: sets
+// edge_radius_px, sigma_edge_radius_px and edge_axis as Detect does without
+// defer_edge_fit, and clears deferred_edge. Nothing to do without one.
+void FitDeferredEdge(BlobCandidate* candidate);
 
 class BlobDetector {
  public:

@@ -38,6 +38,19 @@ struct EdgeRadius {
   double residual_rms = 0.0;  // of the profile fit, coverage x px per px
 };
 
+// The profile FitEdgeRadius fits: the pixels' coverage binned along `axis`
+// (a unit vector) about `centre`; no bins when there are too few pixels or
+// the profile is too short or too long to fit.
+struct EdgeProfile {
+  double s_lo = 0.0;  // the first bin's start along the axis [px]
+  Eigen::VectorXd b;  // coverage per bin
+};
+EdgeProfile BinEdgeProfile(const std::vector<CoverageSample>& pixels, const Eigen::Vector2d& centre,
+                           const Eigen::Vector2d& axis);
+// The fit of a binned profile: FitEdgeRadius is
+// FitEdgeProfile(BinEdgeProfile(pixels, centre, axis), guess_px).
+EdgeRadius FitEdgeProfile(const EdgeProfile& profile, double guess_px);
+
 // Fits the profile across `axis` (a unit vector: for a motion-blurred ball
 // the minor axis of its image, perpendicular to the motion) about `centre`;
 // `guess_px` is a first radius (the moment ellipse's minor semi-axis).
