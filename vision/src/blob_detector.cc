@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <numeric>
@@ -568,6 +569,50 @@ bool InsideAWindow(const cv::Rect& box, const std::vector<cv::Rect>& windows, cv
   return false;
 }
 
+// The 8-connected components of `mask` (Grana's algorithm) into `labels`,
+// and each one's box and area (rows from 1, as connectedComponentsWithStats
+// gives them; row 0, the background, zero); returns their number with the
+// background. connectedComponentsWithStats labels the same way, but it
+// updates the background's statistics at every pixel of it too: five times
+// this whole function's time on the detector's masks.
+int Components(const cv::Mat& mask, cv::Mat& labels, cv::Mat* stats) {
+  const int n = cv::connectedComponents(mask, labels, 8, CV_32S, cv::CCL_GRANA);
+  stats->create(n, cv::CC_STAT_MAX, CV_32S);
+  stats->setTo(0);
+  std::vector<int> x0(n, mask.cols), y0(n, mask.rows), x1(n, -1), y1(n, -1), area(n, 0);
+  for (int y = 0; y < mask.rows; ++y) {
+    const uchar* m = mask.ptr<uchar>(y);
+    const int* l = labels.ptr<int>(y);
+    int x = 0;
+    while (x < mask.cols) {
+      // Eight background pixels at a time.
+      std::uint64_t word;
+      if (x + 8 <= mask.cols && (std::memcpy(&word, m + x, 8), word == 0)) {
+        x += 8;
+        continue;
+      }
+      if (m[x]) {
+        const int k = l[x];
+        x0[k] = std::min(x0[k], x);
+        x1[k] = std::max(x1[k], x);
+        y0[k] = std::min(y0[k], y);
+        y1[k] = y;
+        ++area[k];
+      }
+      ++x;
+    }
+  }
+  for (int k = 1; k < n; ++k) {
+    int* st = stats->ptr<int>(k);
+    st[cv::CC_STAT_LEFT] = x0[k];
+    st[cv::CC_STAT_TOP] = y0[k];
+    st[cv::CC_STAT_WIDTH] = x1[k] - x0[k] + 1;
+    st[cv::CC_STAT_HEIGHT] = y1[k] - y0[k] + 1;
+    st[cv::CC_STAT_AREA] = area[k];
+  }
+  return n;
+}
+
 }  // namespace
 
 void FitDeferredEdge(BlobCandidate* c) {
@@ -694,8 +739,7 @@ std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
   int n = 0;
   if (bound.size() == mask_.size()) {
     // Grana's algorithm: three times faster here than the default one.
-    n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S,
-                                         cv::CCL_GRANA);
+    n = Components(mask_, labels_, &stats_);
   } else {
     // In `bound` only, into the whole image's labels: zero for 4 pixels
     // around it (Refine reads the labels up to kRegionGrowPx + s full-
@@ -705,8 +749,7 @@ std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
                           cv::Rect(0, 0, mask_.cols, mask_.rows);
     labels_(ring).setTo(0);
     cv::Mat labels = labels_(bound);
-    n = cv::connectedComponentsWithStats(mask_(bound), labels, stats_, centroids_, 8, CV_32S,
-                                         cv::CCL_GRANA);
+    n = Components(mask_(bound), labels, &stats_);
     CV_Assert(labels.data == labels_(bound).data);
     for (int i = 1; i < n; ++i) {
       stats_.at<int>(i, cv::CC_STAT_LEFT) += bound.x;
