@@ -109,6 +109,12 @@ TEST(BackgroundModelTest, ImagesAndNoiseAreThoseOfPlainBuffers) {
       estimated.EstimateNoise(frame);
       const double expected = VectorNoiseSigma(frame, initial);
       EXPECT_EQ(estimated.noise_sigma(), expected < 0 ? before : expected) << what;
+      // Differences over the whole range 0..255.
+      cv::Mat unrelated(size, CV_8UC3);
+      rng.fill(unrelated, cv::RNG::UNIFORM, 0, 256);
+      estimated.EstimateNoise(unrelated);
+      const double spread = VectorNoiseSigma(unrelated, initial);
+      EXPECT_EQ(estimated.noise_sigma(), spread < 0 ? before : spread) << what;
     }
   }
 }

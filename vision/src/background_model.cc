@@ -1,6 +1,7 @@
 #include "aerofit/vision/background_model.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <opencv2/imgproc.hpp>
@@ -126,28 +127,23 @@ void BackgroundModel::EstimateNoise(const cv::Mat& frame_bgr) {
   // Median absolute difference on a sparse grid, per channel, pooled:
   // sigma = 1.4826 MAD for Gaussian noise. Pixels far off (the object,
   // anything moving) do not move a median.
-  // The differences in huge pages (huge_pages.h): the median of the same values.
-  const int ny = frame_bgr.rows > 1 ? (frame_bgr.rows - 2) / 3 + 1 : 0;
-  const int nx = frame_bgr.cols > 1 ? (frame_bgr.cols - 2) / 3 + 1 : 0;
-  if (nx == 0 || ny == 0) return;
-  cv::Mat buffer;
-  buffer.allocator = HugePageAllocator();
-  buffer.create(1, 3 * nx * ny, CV_32F);
-  float* const diffs = buffer.ptr<float>();
+  // The differences are the integers 0..255: the median (the value at n / 2
+  // of the sorted n, which std::nth_element gave before) from their counts.
+  std::array<std::size_t, 256> counts{};
   std::size_t n = 0;
   for (int y = 1; y < frame_bgr.rows; y += 3) {
     const cv::Vec3b* a = frame_bgr.ptr<cv::Vec3b>(y);
     const cv::Vec3b* b = full_.ptr<cv::Vec3b>(y);
     for (int x = 1; x < frame_bgr.cols; x += 3) {
-      for (int c = 0; c < 3; ++c) {
-        diffs[n++] = std::abs(static_cast<float>(a[x][c]) - b[x][c]);
-      }
+      for (int c = 0; c < 3; ++c) ++counts[std::abs(int{a[x][c]} - int{b[x][c]})];
+      n += 3;
     }
   }
-  CV_Assert(n == buffer.total());
-  std::nth_element(diffs, diffs + n / 2, diffs + n);
+  if (n == 0) return;
+  int median = 0;
+  for (std::size_t below = 0; below + counts[median] <= n / 2; ++median) below += counts[median];
   // Rounding to integers makes the MAD of small noise coarse: at least 0.5.
-  noise_sigma_ = 1.4826 * std::max(0.5f, diffs[n / 2]);
+  noise_sigma_ = 1.4826 * std::max(0.5f, static_cast<float>(median));
 }
 
 void BackgroundModel::Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr,
