@@ -71,13 +71,15 @@ constexpr int kLanes = sizeof(Lanes) / sizeof(double);
 struct UnmixPixels {
   int n = 0;
   std::vector<double> b[3], D[3], use;
-  void Pad() {
+  // n pixels, their arrays zero.
+  void Resize(int pixels) {
+    n = pixels;
     const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
     for (int k = 0; k < 3; ++k) {
-      b[k].resize(padded, 0.0);
-      D[k].resize(padded, 0.0);
+      b[k].assign(padded, 0.0);
+      D[k].assign(padded, 0.0);
     }
-    use.resize(padded, 0.0);
+    use.assign(padded, 0.0);
   }
 };
 
@@ -117,7 +119,17 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
   const Eigen::Vector3d c0 = Eigen::Vector3d((*chroma)[0], (*chroma)[1], (*chroma)[2]).normalized();
   const double min_perp2 = min_perp * min_perp;
   // Residuals at c0 + p1 e1 + p2 e2 (normalised); pixels are chosen at c0.
+  // Counted first, then stored in place.
+  int n = 0;
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* r = region.ptr<uchar>(y);
+    const float* dp = d.ptr<float>(y);
+    for (int x = 0; x < region.cols; ++x) n += r[x] && !(dp[x] < min_d);
+  }
+  if (n < 8) return;
   UnmixPixels px;
+  px.Resize(n);
+  int i = 0;
   for (int y = 0; y < region.rows; ++y) {
     const uchar* r = region.ptr<uchar>(y);
     const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
@@ -127,15 +139,13 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
       if (!r[x] || dp[x] < min_d) continue;
       const Eigen::Vector3d b(bp[x][0], bp[x][1], bp[x][2]);
       for (int k = 0; k < 3; ++k) {
-        px.b[k].push_back(b[k]);
-        px.D[k].push_back(Dp[x][k]);
+        px.b[k][i] = b[k];
+        px.D[k][i] = Dp[x][k];
       }
-      px.use.push_back(c0.cross(b).squaredNorm() >= min_perp2 ? 1.0 : 0.0);
+      px.use[i] = c0.cross(b).squaredNorm() >= min_perp2 ? 1.0 : 0.0;
+      ++i;
     }
   }
-  px.n = static_cast<int>(px.use.size());
-  if (px.n < 8) return;
-  px.Pad();
   // Two directions normal to c0.
   Eigen::Vector3d e1 = c0.unitOrthogonal();
   Eigen::Vector3d e2 = c0.cross(e1);
@@ -146,12 +156,12 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
   };
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   Eigen::VectorXd r0, r1, r2;
+  Eigen::MatrixX2d J(px.n, 2);
   constexpr double h = 1e-4;
   for (int iter = 0; iter < 4; ++iter) {
     residuals(p, &r0);
     residuals(p + Eigen::Vector2d(h, 0), &r1);
     residuals(p + Eigen::Vector2d(0, h), &r2);
-    Eigen::MatrixX2d J(px.n, 2);
     J.col(0) = (r1 - r0) / h;
     J.col(1) = (r2 - r0) / h;
     Eigen::Matrix2d JtJ = J.transpose() * J;
