@@ -99,6 +99,44 @@ TEST_P(BlobDetectorTest, DiscCentroidOnATexturedBackground) {
 
 INSTANTIATE_TEST_SUITE_P(Noise, BlobDetectorTest, ::testing::Values(0.0, 2.0));
 
+// defer_edge_fit: the candidates carry the binned profile instead of the fit,
+// and FitDeferredEdge gives the fit of Detect without it, to the last bit.
+TEST(BlobDetectorDeferredEdgeTest, TheDeferredFitIsTheImmediateOne) {
+  const cv::Mat background = MakeBackdrop(cv::Size(640, 360), 200, 4);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  int fitted = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const Eigen::Vector2d c(60 + 500 * u(rng), 60 + 240 * u(rng));
+    const double r = 4 + 12 * u(rng);
+    auto inside = [&](double x, double y) { return std::hypot(x - c.x(), y - c.y()) <= r; };
+    auto colour = [&](double, double y) {
+      return cv::Vec3d(40, 115, 235) * (0.8 - 0.2 * (y - c.y()) / r);
+    };
+    const cv::Rect box(static_cast<int>(c.x() - r - 3), static_cast<int>(c.y() - r - 3),
+                       static_cast<int>(2 * r + 7), static_cast<int>(2 * r + 7));
+    const cv::Mat frame = Composite(background, inside, colour, box, 2.0, 300 + trial);
+    BlobDetectorOptions deferred_options;
+    deferred_options.defer_edge_fit = true;
+    BlobDetector now(BlobDetectorOptions{}, background), later(deferred_options, background);
+    const std::vector<BlobCandidate> a = now.Detect(frame);
+    std::vector<BlobCandidate> b = later.Detect(frame);
+    ASSERT_EQ(a.size(), b.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].deferred_edge, nullptr);
+      EXPECT_EQ(b[i].edge_radius_px, 0.0);
+      EXPECT_EQ(a[i].uv, b[i].uv);
+      FitDeferredEdge(&b[i]);
+      EXPECT_EQ(b[i].deferred_edge, nullptr);
+      EXPECT_EQ(a[i].edge_radius_px, b[i].edge_radius_px) << "trial " << trial;
+      EXPECT_EQ(a[i].sigma_edge_radius_px, b[i].sigma_edge_radius_px) << "trial " << trial;
+      EXPECT_EQ(a[i].edge_axis, b[i].edge_axis) << "trial " << trial;
+      fitted += a[i].edge_radius_px > 0;
+    }
+  }
+  EXPECT_GE(fitted, 6);
+}
+
 TEST(BlobDetectorStreakTest, MotionBlurCentroidIsTheMidExposurePosition) {
   const cv::Mat background = MakeBackdrop(cv::Size(640, 360), 250, 9);
   // A disc of radius 8 swept over 20 px during the exposure, decelerating
