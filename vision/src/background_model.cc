@@ -179,9 +179,13 @@ void BackgroundModel::Update(const cv::Mat& frame_bgr, const cv::Mat& small_bgr,
   const bool small_due = frames_ % 2 == 0;
   const bool full_due = full_interval_ > 0 && frames_ % full_interval_ == 0;
   if (!small_due && !full_due) return;
-  // Overlapping windows are updated once: each pixel once per frame.
-  cv::Mat done(small_.size(), CV_8U, cv::Scalar(0));
+  // Overlapping windows are updated once: each pixel once per frame
+  // (`done` over the windows' bounding box).
   const cv::Rect image(0, 0, small_.cols, small_.rows);
+  cv::Rect bound;
+  for (const cv::Rect& w0 : windows_small) bound |= w0 & image;
+  cv::Mat done_box(bound.size(), CV_8U, cv::Scalar(0));
+  auto done = [&](const cv::Rect& w) { return done_box(w - bound.tl()); };
   const double a_small = 1.0 - (1.0 - rate_) * (1.0 - rate_);
   const double a_full = 1.0 - std::pow(1.0 - rate_, full_interval_);
   for (const cv::Rect& w0 : windows_small) {
