@@ -585,14 +585,14 @@ bool InsideAWindow(const cv::Rect& box, const std::vector<cv::Rect>& windows, cv
 // background. connectedComponentsWithStats labels the same way, but it
 // updates the background's statistics at every pixel of it too: five times
 // this whole function's time on the detector's masks.
-int Components(const cv::Mat& mask, cv::Mat& labels, cv::Mat* stats) {
-  const int n = cv::connectedComponents(mask, labels, 8, CV_32S, cv::CCL_GRANA);
+int Components(const cv::Mat& mask, cv::Mat* labels, cv::Mat* stats) {
+  const int n = cv::connectedComponents(mask, *labels, 8, CV_32S, cv::CCL_GRANA);
   stats->create(n, cv::CC_STAT_MAX, CV_32S);
   stats->setTo(0);
   std::vector<int> x0(n, mask.cols), y0(n, mask.rows), x1(n, -1), y1(n, -1), area(n, 0);
   for (int y = 0; y < mask.rows; ++y) {
     const uchar* m = mask.ptr<uchar>(y);
-    const int* l = labels.ptr<int>(y);
+    const int* l = labels->ptr<int>(y);
     int x = 0;
     while (x < mask.cols) {
       // Eight background pixels at a time.
@@ -749,7 +749,7 @@ std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
   int n = 0;
   if (bound.size() == mask_.size()) {
     // Grana's algorithm: three times faster here than the default one.
-    n = Components(mask_, labels_, &stats_);
+    n = Components(mask_, &labels_, &stats_);
   } else {
     // In `bound` only, into the whole image's labels: zero for 4 pixels
     // around it (Refine reads the labels up to kRegionGrowPx + s full-
@@ -759,7 +759,7 @@ std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
                           cv::Rect(0, 0, mask_.cols, mask_.rows);
     labels_(ring).setTo(0);
     cv::Mat labels = labels_(bound);
-    n = Components(mask_(bound), labels, &stats_);
+    n = Components(mask_(bound), &labels, &stats_);
     CV_Assert(labels.data == labels_(bound).data);
     for (int i = 1; i < n; ++i) {
       stats_.at<int>(i, cv::CC_STAT_LEFT) += bound.x;

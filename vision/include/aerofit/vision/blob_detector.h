@@ -151,7 +151,7 @@ class BlobDetector {
   double threshold_ = 0.0;       // coarse, luma of |I - B| at detection scale
   double full_threshold_ = 0.0;  // fine, |I - B| at full resolution
   bool noise_known_ = false;
-  cv::Mat small_, diff_, gray_diff_, mask_, window_mask_, labels_, stats_, centroids_;
+  cv::Mat small_, diff_, gray_diff_, mask_, window_mask_, labels_, stats_;
 };
 
 // The detection scale BlobDetectorOptions::scale = 0 picks for a frame width.
