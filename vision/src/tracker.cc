@@ -736,9 +736,10 @@ class SampleStore {
 // count, never the memory.
 class Slots : public cv::MatAllocator {
  public:
-  cv::UMatData* allocate(int, const int*, int, void*, std::size_t*, cv::AccessFlag,
-                         cv::UMatUsageFlags) const override {
-    return nullptr;
+  // Not used for the slots (NextSlot makes their counts): OpenCV's.
+  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, std::size_t* step,
+                         cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
+    return cv::Mat::getStdAllocator()->allocate(dims, sizes, type, data, step, flags, usage);
   }
   bool allocate(cv::UMatData* u, cv::AccessFlag, cv::UMatUsageFlags) const override {
     return u != nullptr;
