@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <numeric>
@@ -70,13 +71,15 @@ constexpr int kLanes = sizeof(Lanes) / sizeof(double);
 struct UnmixPixels {
   int n = 0;
   std::vector<double> b[3], D[3], use;
-  void Pad() {
+  // n pixels, their arrays zero.
+  void Resize(int pixels) {
+    n = pixels;
     const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
     for (int k = 0; k < 3; ++k) {
-      b[k].resize(padded, 0.0);
-      D[k].resize(padded, 0.0);
+      b[k].assign(padded, 0.0);
+      D[k].assign(padded, 0.0);
     }
-    use.resize(padded, 0.0);
+    use.assign(padded, 0.0);
   }
 };
 
@@ -116,7 +119,17 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
   const Eigen::Vector3d c0 = Eigen::Vector3d((*chroma)[0], (*chroma)[1], (*chroma)[2]).normalized();
   const double min_perp2 = min_perp * min_perp;
   // Residuals at c0 + p1 e1 + p2 e2 (normalised); pixels are chosen at c0.
+  // Counted first, then stored in place.
+  int n = 0;
+  for (int y = 0; y < region.rows; ++y) {
+    const uchar* r = region.ptr<uchar>(y);
+    const float* dp = d.ptr<float>(y);
+    for (int x = 0; x < region.cols; ++x) n += r[x] && !(dp[x] < min_d);
+  }
+  if (n < 8) return;
   UnmixPixels px;
+  px.Resize(n);
+  int i = 0;
   for (int y = 0; y < region.rows; ++y) {
     const uchar* r = region.ptr<uchar>(y);
     const cv::Vec3b* bp = B.ptr<cv::Vec3b>(y);
@@ -126,15 +139,13 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
       if (!r[x] || dp[x] < min_d) continue;
       const Eigen::Vector3d b(bp[x][0], bp[x][1], bp[x][2]);
       for (int k = 0; k < 3; ++k) {
-        px.b[k].push_back(b[k]);
-        px.D[k].push_back(Dp[x][k]);
+        px.b[k][i] = b[k];
+        px.D[k][i] = Dp[x][k];
       }
-      px.use.push_back(c0.cross(b).squaredNorm() >= min_perp2 ? 1.0 : 0.0);
+      px.use[i] = c0.cross(b).squaredNorm() >= min_perp2 ? 1.0 : 0.0;
+      ++i;
     }
   }
-  px.n = static_cast<int>(px.use.size());
-  if (px.n < 8) return;
-  px.Pad();
   // Two directions normal to c0.
   Eigen::Vector3d e1 = c0.unitOrthogonal();
   Eigen::Vector3d e2 = c0.cross(e1);
@@ -145,12 +156,12 @@ void UnmixChroma(const cv::Mat& region, const cv::Mat& B, const cv::Mat& D, cons
   };
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   Eigen::VectorXd r0, r1, r2;
+  Eigen::MatrixX2d J(px.n, 2);
   constexpr double h = 1e-4;
   for (int iter = 0; iter < 4; ++iter) {
     residuals(p, &r0);
     residuals(p + Eigen::Vector2d(h, 0), &r1);
     residuals(p + Eigen::Vector2d(0, h), &r2);
-    Eigen::MatrixX2d J(px.n, 2);
     J.col(0) = (r1 - r0) / h;
     J.col(1) = (r2 - r0) / h;
     Eigen::Matrix2d JtJ = J.transpose() * J;
@@ -568,7 +579,62 @@ bool InsideAWindow(const cv::Rect& box, const std::vector<cv::Rect>& windows, cv
   return false;
 }
 
+// The 8-connected components of `mask` (Grana's algorithm) into `labels`,
+// and each one's box and area (rows from 1, as connectedComponentsWithStats
+// gives them; row 0, the background, zero); returns their number with the
+// background. connectedComponentsWithStats labels the same way, but it
+// updates the background's statistics at every pixel of it too: five times
+// this whole function's time on the detector's masks.
+int Components(const cv::Mat& mask, cv::Mat* labels, cv::Mat* stats) {
+  const int n = cv::connectedComponents(mask, *labels, 8, CV_32S, cv::CCL_GRANA);
+  stats->create(n, cv::CC_STAT_MAX, CV_32S);
+  stats->setTo(0);
+  std::vector<int> x0(n, mask.cols), y0(n, mask.rows), x1(n, -1), y1(n, -1), area(n, 0);
+  for (int y = 0; y < mask.rows; ++y) {
+    const uchar* m = mask.ptr<uchar>(y);
+    const int* l = labels->ptr<int>(y);
+    int x = 0;
+    while (x < mask.cols) {
+      // Eight background pixels at a time.
+      std::uint64_t word;
+      if (x + 8 <= mask.cols && (std::memcpy(&word, m + x, 8), word == 0)) {
+        x += 8;
+        continue;
+      }
+      if (m[x]) {
+        const int k = l[x];
+        x0[k] = std::min(x0[k], x);
+        x1[k] = std::max(x1[k], x);
+        y0[k] = std::min(y0[k], y);
+        y1[k] = y;
+        ++area[k];
+      }
+      ++x;
+    }
+  }
+  for (int k = 1; k < n; ++k) {
+    int* st = stats->ptr<int>(k);
+    st[cv::CC_STAT_LEFT] = x0[k];
+    st[cv::CC_STAT_TOP] = y0[k];
+    st[cv::CC_STAT_WIDTH] = x1[k] - x0[k] + 1;
+    st[cv::CC_STAT_HEIGHT] = y1[k] - y0[k] + 1;
+    st[cv::CC_STAT_AREA] = area[k];
+  }
+  return n;
+}
+
 }  // namespace
+
+void FitDeferredEdge(BlobCandidate* c) {
+  if (!c->deferred_edge) return;
+  const EdgeRadius edge = FitEdgeProfile(c->deferred_edge->profile, c->deferred_edge->guess_px);
+  if (edge.ok) {
+    c->edge_radius_px = edge.radius_px;
+    c->sigma_edge_radius_px = edge.sigma_px;
+    c->edge_axis = c->deferred_edge->axis;
+  }
+  c->deferred_edge.reset();
+}
 
 int AutoDetectionScale(int width) { return width >= 1800 ? 3 : (width >= 1280 ? 2 : 1); }
 
@@ -683,8 +749,7 @@ std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
   int n = 0;
   if (bound.size() == mask_.size()) {
     // Grana's algorithm: three times faster here than the default one.
-    n = cv::connectedComponentsWithStats(mask_, labels_, stats_, centroids_, 8, CV_32S,
-                                         cv::CCL_GRANA);
+    n = Components(mask_, &labels_, &stats_);
   } else {
     // In `bound` only, into the whole image's labels: zero for 4 pixels
     // around it (Refine reads the labels up to kRegionGrowPx + s full-
@@ -694,8 +759,7 @@ std::vector<BlobCandidate> BlobDetector::Candidates(const cv::Mat& frame,
                           cv::Rect(0, 0, mask_.cols, mask_.rows);
     labels_(ring).setTo(0);
     cv::Mat labels = labels_(bound);
-    n = cv::connectedComponentsWithStats(mask_(bound), labels, stats_, centroids_, 8, CV_32S,
-                                         cv::CCL_GRANA);
+    n = Components(mask_(bound), &labels, &stats_);
     CV_Assert(labels.data == labels_(bound).data);
     for (int i = 1; i < n; ++i) {
       stats_.at<int>(i, cv::CC_STAT_LEFT) += bound.x;
@@ -881,12 +945,25 @@ bool BlobDetector::Refine(const cv::Mat& frame, const cv::Mat& labels, int label
   c.minor_px = e.minor;
   c.angle = e.angle;
   c.fill = m.H0 >= 20 ? HalfCoveredFill(m) : m.A / (std::numbers::pi * c.major_px * c.minor_px);
-  // The radius across the motion (the minor axis), from the edge.
-  const EdgeRadius edge = FitEdgeRadius(m.coverage, c.uv, e.across, c.minor_px);
-  if (edge.ok) {
-    c.edge_radius_px = edge.radius_px;
-    c.sigma_edge_radius_px = edge.sigma_px;
-    c.edge_axis = std::atan2(e.across.y(), e.across.x());
+  // The radius across the motion (the minor axis), from the edge; or its
+  // profile alone, for a fit later (FitDeferredEdge: only the track's).
+  if (options_.defer_edge_fit) {
+    c.edge_radius_px = c.sigma_edge_radius_px = c.edge_axis = 0.0;
+    c.deferred_edge.reset();
+    if (m.coverage.size() >= 9 && c.minor_px > 0.5) {
+      auto deferred = std::make_shared<DeferredEdgeFit>();
+      deferred->profile = BinEdgeProfile(m.coverage, c.uv, e.across);
+      deferred->guess_px = c.minor_px;
+      deferred->axis = std::atan2(e.across.y(), e.across.x());
+      if (deferred->profile.b.size() > 0) c.deferred_edge = std::move(deferred);
+    }
+  } else {
+    const EdgeRadius edge = FitEdgeRadius(m.coverage, c.uv, e.across, c.minor_px);
+    if (edge.ok) {
+      c.edge_radius_px = edge.radius_px;
+      c.sigma_edge_radius_px = edge.sigma_px;
+      c.edge_axis = std::atan2(e.across.y(), e.across.x());
+    }
   }
   c.sigma_px = CentroidSigma(m, e, model.sigma, options_.sigma_floor_px);
   c.colour = core.colour_sum * (1.0f / static_cast<float>(core.n));

@@ -525,10 +525,13 @@ Track Tracker::Result(const std::string& video, double fps) const {
     tf.status = TrackStatus::kDetected;
     tf.uv = o.candidate.uv;
     tf.sigma_px = std::hypot(o.candidate.sigma_px, blur_sigma[i]);
-    if (o.candidate.edge_radius_px > 0) {
-      tf.radius_px = o.candidate.edge_radius_px;
-      tf.sigma_radius_px = o.candidate.sigma_edge_radius_px;
-      tf.radius_axis_deg = o.candidate.edge_axis * 180.0 / std::numbers::pi;
+    // The edge fit the detector left to the track (defer_edge_fit).
+    BlobCandidate fitted = o.candidate;
+    FitDeferredEdge(&fitted);
+    if (fitted.edge_radius_px > 0) {
+      tf.radius_px = fitted.edge_radius_px;
+      tf.sigma_radius_px = fitted.sigma_edge_radius_px;
+      tf.radius_axis_deg = fitted.edge_axis * 180.0 / std::numbers::pi;
     } else {
       // No edge fit (a blob found again near its prediction): the area's
       // radius, with an uncertainty that says so.
@@ -729,6 +732,25 @@ class SampleStore {
   bool failed_ = false;
 };
 
+// The allocator of the cache's slots (FrameCache::NextSlot): frees only the
+// count, never the memory.
+class Slots : public cv::MatAllocator {
+ public:
+  // Not used for the slots (NextSlot makes their counts): OpenCV's.
+  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, std::size_t* step,
+                         cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
+    return cv::Mat::getStdAllocator()->allocate(dims, sizes, type, data, step, flags, usage);
+  }
+  bool allocate(cv::UMatData* u, cv::AccessFlag, cv::UMatUsageFlags) const override {
+    return u != nullptr;
+  }
+  void deallocate(cv::UMatData* u) const override { delete u; }
+};
+cv::MatAllocator* SlotAllocator() {
+  static Slots* const allocator = new Slots;  // never destroyed: frames may outlive the cache
+  return allocator;
+}
+
 // The video's first frames as pass 1 decodes them, for pass 2 (which then
 // need not decode them again), in one block of memory that asks for
 // transparent huge pages (as SampleStore) reserved for at most `bytes`;
@@ -740,8 +762,9 @@ class FrameCache {
   FrameCache(const FrameCache&) = delete;
   FrameCache& operator=(const FrameCache&) = delete;
 
-  // Keeps a copy of `frame` (the next one of the video); false, and from
-  // then on nothing is kept, when it does not fit.
+  // Keeps `frame` (the next one of the video): its image if it was decoded
+  // into the next slot (NextSlot), else a copy; false, and from then on
+  // nothing is kept, when it does not fit.
   bool Add(const VideoFrame& frame) {
     if (full_) return false;
     const cv::Mat& image = frame.image;
@@ -755,12 +778,32 @@ class FrameCache {
       full_ = true;
       return false;
     }
-    VideoFrame copy{frame.index, frame.t,
-                    cv::Mat(image.rows, image.cols, image.type(), base_ + used_)};
-    image.copyTo(copy.image);
+    VideoFrame kept{frame.index, frame.t, image};
+    if (image.data != base_ + used_) {
+      kept.image = cv::Mat(image.rows, image.cols, image.type(), base_ + used_);
+      image.copyTo(kept.image);
+    }
     used_ += frame_bytes;
-    frames_.push_back(std::move(copy));
+    frames_.push_back(std::move(kept));
     return true;
+  }
+  // An image like the last one kept, in the next slot, for the source to
+  // decode into (VideoSource::Read decodes into an image nothing else
+  // holds): the frame is then kept without a copy. Empty when it would not
+  // fit.
+  cv::Mat NextSlot() const {
+    if (full_ || frames_.empty()) return cv::Mat();
+    const cv::Mat& last = frames_.back().image;
+    const std::size_t frame_bytes = last.total() * last.elemSize();
+    if (used_ + frame_bytes > bytes_) return cv::Mat();
+    cv::Mat slot(last.rows, last.cols, last.type(), base_ + used_);
+    // Counted like an image of OpenCV's own, freed by nobody: the block is
+    // the cache's.
+    slot.u = new cv::UMatData(SlotAllocator());
+    slot.u->data = slot.u->origdata = slot.data;
+    slot.u->size = frame_bytes;
+    slot.u->refcount = 1;
+    return slot;
   }
   int size() const { return static_cast<int>(frames_.size()); }
   // Frame i (< size()): its image refers to the cache.
@@ -794,8 +837,10 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
     if (!(caching || sample ? source->Read(&frame) : source->Skip(&frame))) break;
     caching = caching && cache.Add(frame);
     times.push_back(frame.t);
-    if (sample)
-      samples.push_back(caching ? cache[cache.size() - 1].image : store.Copy(frame.image));
+    // The next frame decoded straight into the cache.
+    const cv::Mat kept_image = caching ? cache[cache.size() - 1].image : cv::Mat();
+    if (caching) frame.image = cache.NextSlot();
+    if (sample) samples.push_back(caching ? kept_image : store.Copy(frame.image));
     if (static_cast<int>(samples.size()) >= 2 * wanted) {
       // More frames than the container said: keep every other one.
       std::vector<cv::Mat> half;
@@ -856,7 +901,10 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
   const cv::Mat background = MedianImage(samples);
   samples.clear();
   store.Unmap();
-  BlobDetector detector(options.detector, background);
+  // Only the track's candidates need their edge radius (Tracker::Result).
+  BlobDetectorOptions detector_options = options.detector;
+  detector_options.defer_edge_fit = true;
+  BlobDetector detector(detector_options, background);
   Tracker tracker(options, background.size());
   int k = 0;
   frame = VideoFrame{};
