@@ -732,25 +732,6 @@ class SampleStore {
   bool failed_ = false;
 };
 
-// The allocator of the cache's slots (FrameCache::NextSlot): frees only the
-// count, never the memory.
-class Slots : public cv::MatAllocator {
- public:
-  // Not used for the slots (NextSlot makes their counts): OpenCV's.
-  cv::UMatData* allocate(int dims, const int* sizes, int type, void* data, std::size_t* step,
-                         cv::AccessFlag flags, cv::UMatUsageFlags usage) const override {
-    return cv::Mat::getStdAllocator()->allocate(dims, sizes, type, data, step, flags, usage);
-  }
-  bool allocate(cv::UMatData* u, cv::AccessFlag, cv::UMatUsageFlags) const override {
-    return u != nullptr;
-  }
-  void deallocate(cv::UMatData* u) const override { delete u; }
-};
-cv::MatAllocator* SlotAllocator() {
-  static Slots* const allocator = new Slots;  // never destroyed: frames may outlive the cache
-  return allocator;
-}
-
 // The video's first frames as pass 1 decodes them, for pass 2 (which then
 // need not decode them again), in one block of memory that asks for
 // transparent huge pages (as SampleStore) reserved for at most `bytes`;
@@ -762,9 +743,8 @@ class FrameCache {
   FrameCache(const FrameCache&) = delete;
   FrameCache& operator=(const FrameCache&) = delete;
 
-  // Keeps `frame` (the next one of the video): its image if it was decoded
-  // into the next slot (NextSlot), else a copy; false, and from then on
-  // nothing is kept, when it does not fit.
+  // Keeps a copy of `frame` (the next one of the video); false, and from
+  // then on nothing is kept, when it does not fit.
   bool Add(const VideoFrame& frame) {
     if (full_) return false;
     const cv::Mat& image = frame.image;
@@ -778,32 +758,12 @@ class FrameCache {
       full_ = true;
       return false;
     }
-    VideoFrame kept{frame.index, frame.t, image};
-    if (image.data != base_ + used_) {
-      kept.image = cv::Mat(image.rows, image.cols, image.type(), base_ + used_);
-      image.copyTo(kept.image);
-    }
+    VideoFrame copy{frame.index, frame.t,
+                    cv::Mat(image.rows, image.cols, image.type(), base_ + used_)};
+    image.copyTo(copy.image);
     used_ += frame_bytes;
-    frames_.push_back(std::move(kept));
+    frames_.push_back(std::move(copy));
     return true;
-  }
-  // An image like the last one kept, in the next slot, for the source to
-  // decode into (VideoSource::Read decodes into an image nothing else
-  // holds): the frame is then kept without a copy. Empty when it would not
-  // fit.
-  cv::Mat NextSlot() const {
-    if (full_ || frames_.empty()) return cv::Mat();
-    const cv::Mat& last = frames_.back().image;
-    const std::size_t frame_bytes = last.total() * last.elemSize();
-    if (used_ + frame_bytes > bytes_) return cv::Mat();
-    cv::Mat slot(last.rows, last.cols, last.type(), base_ + used_);
-    // Counted like an image of OpenCV's own, freed by nobody: the block is
-    // the cache's.
-    slot.u = new cv::UMatData(SlotAllocator());
-    slot.u->data = slot.u->origdata = slot.data;
-    slot.u->size = frame_bytes;
-    slot.u->refcount = 1;
-    return slot;
   }
   int size() const { return static_cast<int>(frames_.size()); }
   // Frame i (< size()): its image refers to the cache.
@@ -837,10 +797,8 @@ Track TrackVideo(VideoSource* source, const TrackerOptions& options,
     if (!(caching || sample ? source->Read(&frame) : source->Skip(&frame))) break;
     caching = caching && cache.Add(frame);
     times.push_back(frame.t);
-    // The next frame decoded straight into the cache.
-    const cv::Mat kept_image = caching ? cache[cache.size() - 1].image : cv::Mat();
-    if (caching) frame.image = cache.NextSlot();
-    if (sample) samples.push_back(caching ? kept_image : store.Copy(frame.image));
+    if (sample)
+      samples.push_back(caching ? cache[cache.size() - 1].image : store.Copy(frame.image));
     if (static_cast<int>(samples.size()) >= 2 * wanted) {
       // More frames than the container said: keep every other one.
       std::vector<cv::Mat> half;
